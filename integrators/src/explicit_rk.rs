@@ -7,9 +7,10 @@
 //! code DOPRI5 (version of 2004): PI controller with β = 0.04, safety 0.9, step ratio in
 //! [0.2, 10]. The method is FSAL: the last stage of an accepted step is the first of the next.
 //!
-//! Errors of the right-hand side abort the step at once (an explicit method never evaluates far
-//! from the solution, so a smaller step would not avoid them); non-finite values are reported as
-//! [`IntegratorError::System`] too. Stiffness detection is not implemented: use `bdf` or
+//! An error of the right-hand side in a stage rejects the step (a grown step can put a stage far
+//! from the solution, e.g. deep into a contact that refuses such states) and the step shrinks
+//! by 4; it is reported when the step cannot shrink further. Non-finite values in the error
+//! estimate are reported as [`IntegratorError::System`]. Stiffness detection is not implemented: use `bdf` or
 //! `esdirk` for stiff systems.
 
 use crate::events::Events;
@@ -161,11 +162,23 @@ impl Dopri5 {
         if self.settings.h_max > 0.0 {
             h = h.min(self.settings.h_max);
         }
-        // explicit Euler step to estimate the second derivative
-        for i in 0..self.n {
-            self.y_stage[i] = self.y[i] + h * self.k[0][i];
+        // explicit Euler step to estimate the second derivative; this trial can land far from
+        // the solution (h from the ratio of norms alone), so a right-hand side that refuses the
+        // state (e.g. a contact penetrated beyond its range) shrinks the trial instead
+        let mut tries = 0;
+        loop {
+            for i in 0..self.n {
+                self.y_stage[i] = self.y[i] + h * self.k[0][i];
+            }
+            match self.rhs(sys, self.t + h, 1) {
+                Ok(()) => break,
+                Err(e) if tries == 20 => return Err(e),
+                Err(_) => {
+                    h *= 0.1;
+                    tries += 1;
+                }
+            }
         }
-        self.rhs(sys, self.t + h, 1)?;
         let mut der2 = 0.0;
         for i in 0..self.n {
             let sk = self.settings.atol + self.settings.rtol * self.y[i].abs();
@@ -195,9 +208,13 @@ impl Dopri5 {
     fn step(&mut self, sys: &mut dyn OdeSystem) -> Result<(), IntegratorError> {
         let n = self.n;
         let mut h = self.h;
+        // a stage the right-hand side refuses (a contact penetrated beyond its range after the
+        // step has grown) rejects the step like a too large error; the refusal comes back if
+        // the step cannot shrink further
+        let mut refused: Option<IntegratorError> = None;
         loop {
             if h < self.settings.h_min || 0.1 * h <= self.t.abs() * f64::EPSILON {
-                return Err(IntegratorError::StepTooSmall { t: self.t, h });
+                return Err(refused.unwrap_or(IntegratorError::StepTooSmall { t: self.t, h }));
             }
             let t = self.t;
             macro_rules! stage {
@@ -205,7 +222,13 @@ impl Dopri5 {
                     for i in 0..n {
                         self.y_stage[i] = self.y[i] + h * (0.0 $(+ $a * self.k[$j][i])+);
                     }
-                    self.rhs(sys, t + $c * h, $s)?;
+                    if let Err(e) = self.rhs(sys, t + $c * h, $s) {
+                        refused = Some(e);
+                        self.reject = true;
+                        self.stats.rejected += 1;
+                        h *= 0.25;
+                        continue;
+                    }
                 };
             }
             stage!(1, C2, A21 => 0);
@@ -223,7 +246,13 @@ impl Dopri5 {
                         + A76 * k[5][i]);
             }
             self.y_stage.copy_from_slice(&self.y_new);
-            self.rhs(sys, t + h, 6)?;
+            if let Err(e) = self.rhs(sys, t + h, 6) {
+                refused = Some(e);
+                self.reject = true;
+                self.stats.rejected += 1;
+                h *= 0.25;
+                continue;
+            }
             let mut err = 0.0;
             for i in 0..n {
                 let k = &self.k;

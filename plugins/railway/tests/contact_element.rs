@@ -10,7 +10,9 @@ use embers_framework::force::{
     evaluate, ForceElement, ForceInput, ForceOutput, MarkerState, Wrench,
 };
 use embers_framework::math::{Matrix3, Vector3};
-use embers_railway::contact::element::{CreepLaw, Settings, Sides, WheelRailContact, CHANNELS};
+use embers_railway::contact::element::{
+    CreepLaw, NormalStage, Settings, Sides, WheelRailContact, CHANNELS,
+};
 use embers_railway::contact::fastsim::Fastsim;
 use embers_railway::contact::kalker_linear::creep_coefficients;
 use embers_railway::contact::polach::Polach;
@@ -101,10 +103,14 @@ fn ch(el: &WheelRailContact, e: &Eval, side: &str, name: &str) -> f64 {
     e.channels[i]
 }
 
+/// The element with the point-contact Hertz stage (`normal: hertz_point`): Hertz at each gap
+/// minimum with the curvatures there, which the stand-alone references below compute; the
+/// region law (`normal: hertz`, the default) is tested against them in contact_regions.rs.
 fn element(law: CreepLaw) -> WheelRailContact {
     WheelRailContact::new(
         &Settings {
             law,
+            normal: NormalStage::HertzPoint,
             ..Settings::default()
         },
         [0, 1],
@@ -416,7 +422,7 @@ forces:
     rail: "60E1"
     gauge: 1.435
     inclination: "1:40"
-    normal: hertz
+    normal: hertz_point
     tangential: fastsim
     mu: 0.35
 integrator: {{method: bdf, rtol: 1.0e-6, atol: 1.0e-9}}
@@ -507,7 +513,9 @@ fn free_wheelset_oscillates_with_the_klingel_wavelength() {
     // the lateral distance between the contact points, both from the geometry. Klingel's formula
     // is the kinematic limit (no inertia, no gravitational stiffness, constant conicity); the
     // gravitational stiffness shortens the wavelength and the S1002/60E1 conicity varies with the
-    // amplitude, so we check 10 % (measured −7.7 %).
+    // amplitude, so we check 10 % (measured −7.7 %). The conicity is the rigid contact's, so
+    // the element runs the point-contact Hertz stage (the region law spreads the load of the
+    // flat S1002/60E1 gap near the centre and has a smaller effective Δr there).
     let geo = geometry();
     let y0 = 1e-3;
     let wc0 = touching(&geo, 0.0);
@@ -540,7 +548,7 @@ joints:
 forces:
   - {{name: gravity, type: gravity}}
   - {{name: load, type: prescribed_load, marker: ws, force: [0, 0, -{p}]}}
-  - {{name: contact, type: wheel_rail_contact, wheelset: ws, track: track, rail: "60E1", tangential: fastsim}}
+  - {{name: contact, type: wheel_rail_contact, wheelset: ws, track: track, rail: "60E1", normal: hertz_point, tangential: fastsim}}
 integrator: {{method: bdf, rtol: 1.0e-6, atol: 1.0e-9}}
 outputs: {{sample_rate: 500, channels: ["ws.q.ty"]}}
 scenario: {{t_end: {t_end}}}

@@ -159,7 +159,11 @@ fn table_geometry_gives_the_online_normal_force() {
     let t0 = std::time::Instant::now();
     let tab = element(table_settings());
     let t_build = t0.elapsed();
-    let online = element(Settings::default());
+    // the table holds contact points: compared with the point law online
+    let online = element(Settings {
+        normal: NormalStage::HertzPoint,
+        ..Settings::default()
+    });
     let table = tab.table.clone().unwrap();
     let (mut worst, mut n, mut skipped) = (0.0f64, 0, 0);
     let mut fn_range = (f64::INFINITY, 0.0f64);
@@ -225,7 +229,11 @@ fn lateral_rail_offset_equals_the_opposite_wheelset_shift() {
         let base = if table {
             table_settings()
         } else {
-            Settings::default()
+            // the reference is Hertz at the contact point: the point law
+            Settings {
+                normal: NormalStage::HertzPoint,
+                ..Settings::default()
+            }
         };
         let shifted = element(Settings {
             rails: Some(off.clone()),
@@ -285,7 +293,11 @@ fn vertical_rail_offset_changes_the_wheel_load_as_hertz_predicts() {
         let base = if table {
             table_settings()
         } else {
-            Settings::default()
+            // the reference is Hertz at the contact point: the point law
+            Settings {
+                normal: NormalStage::HertzPoint,
+                ..Settings::default()
+            }
         };
         let el = element(Settings {
             rails: Some(off.clone()),
@@ -331,7 +343,10 @@ fn compare(det: &Eval, cheap: &Eval, s: &str) -> [f64; 3] {
 #[test]
 fn detailed_stage_agrees_with_hertz_and_fastsim_where_hertz_holds() {
     // S1002/60E1 at y = ±3 mm, lowered 60 µm: the tread contact is Hertzian there (BEM and
-    // Hertz normal forces within 1 %). Independent reference: online + Hertz + FASTSIM.
+    // Hertz normal forces within 1 %). Independent reference: online + Hertz at the contact
+    // point + FASTSIM (`normal: hertz_point`; the region law of `normal: hertz` is 5.6 % off
+    // the BEM on the left wheel at +3 mm, where the rail's arcs change curvature inside the
+    // patch: contact_regions.rs compares it with CONTACT).
     // (a) one wheel (the one with the small contact angle, right at +3 mm, left at −3 mm: the
     //     mirror image tests the side conversions) at small creepages (ξ ≈ 1.5e-4, η = 1e-4,
     //     φ = 0.023 1/m, forces < 10 % of μFn), where FASTSIM and the exact theory both
@@ -353,6 +368,7 @@ fn detailed_stage_agrees_with_hertz_and_fastsim_where_hertz_holds() {
         let wc = touching(&geo, y);
         let cheap = element(Settings {
             sides: side,
+            normal: NormalStage::HertzPoint,
             ..Settings::default()
         });
         let det = element(Settings {
@@ -375,7 +391,10 @@ fn detailed_stage_agrees_with_hertz_and_fastsim_where_hertz_holds() {
         );
     }
     let wc = touching(&geo, 3e-3);
-    let cheap = element(Settings::default());
+    let cheap = element(Settings {
+        normal: NormalStage::HertzPoint,
+        ..Settings::default()
+    });
     let det = element(detailed_settings(1e-3));
     let ws = state(3e-3, wc.pose.z - 6e-5, wc.pose.roll, 0.0, 10.0, 1.0003, 0.0);
     let (a, b) = (run(&det, ws.clone()), run(&cheap, ws));

@@ -150,10 +150,17 @@ fn material(nu: f64) -> Material {
 }
 
 /// The `wheel_rail_contact` element entry (flow style) for wheelset marker `ws`.
+/// The contact element on the validation profiles; `extra` adds settings (`normal: hertz`
+/// unless it names another stage).
 fn contact_yaml(name: &str, ws: &str, extra: &str) -> String {
     let (w, r) = profiles();
+    let normal = if extra.contains("normal:") {
+        ""
+    } else {
+        ", normal: hertz"
+    };
     format!(
-        "  - {{name: {name}, type: wheel_rail_contact, wheelset: {ws}, track: track, wheel: \"{w}\", rail: \"{r}\", gauge: {g}, inclination: 0, rolling_radius: {R0}, normal: hertz{extra}}}\n",
+        "  - {{name: {name}, type: wheel_rail_contact, wheelset: {ws}, track: track, wheel: \"{w}\", rail: \"{r}\", gauge: {g}, inclination: 0, rolling_radius: {R0}{normal}{extra}}}\n",
         g = gauge()
     )
 }
@@ -1307,6 +1314,19 @@ fn centred_wheelset_at_speed_stays_centred() {
 
 #[test]
 fn energy_is_conserved_in_a_frictionless_bounce() {
+    // point law: the potential is Hertz's (2/5) Fn δ at the fixed contact point
+    bounce(", normal: hertz_point", 1e-6);
+    // region law: the potential is the strips' (1/2) ∫ k d_n² dl, exact for the strips' vertical
+    // force; the force is applied along the normal at the load centre, not along the resultant
+    // of the strip normals, a difference of second order in the spread of the contact angle
+    // over the patch (the validation cone on its round rail head): 1e-5
+    // (measured 8e-7)
+    bounce("", 1e-5);
+}
+
+/// The bounce with the contact stage `normal`; the energy drift bound relative to the
+/// oscillation energy.
+fn bounce(normal: &str, bound: f64) {
     // Undamped, frictionless vertical bounce of the wheelset on its Hertz contacts (track at rest,
     // no spin): the creep law is made ineffective by a vanishing friction coefficient (FASTSIM
     // bounds the tractions by μ p, μ = 1e-9: creep forces ≤ 1e-5 N), so the system is conservative:
@@ -1316,7 +1336,7 @@ fn energy_is_conserved_in_a_frictionless_bounce() {
     // at tight tolerance (no numerical dissipation beyond its error).
     let model = wheelset_gravity_only(
         0.0,
-        ", tangential: fastsim, mu: 1.0e-9",
+        &format!("{normal}, tangential: fastsim, mu: 1.0e-9"),
         "{method: dopri5, rtol: 1.0e-11, atol: 1.0e-14}",
         0.05,
         "\"energy.*\", \"power.*\", ws.q.tz",
@@ -1361,6 +1381,6 @@ fn energy_is_conserved_in_a_frictionless_bounce() {
     );
     assert!(rel(e[0], rep.total()) < 1e-12);
     assert!(zr > 1e-5, "it bounces");
-    assert!(worst < 1e-6 * e_osc, "energy drift {worst} J");
+    assert!(worst < bound * e_osc, "energy drift {worst} J");
     assert!(wd.abs() < 1e-6 * e_osc);
 }

@@ -50,7 +50,7 @@ use std::sync::{Arc, Mutex};
 
 use crate::geometry::{
     parse_inclination, ContactGeometry, ContactPoint, ContactSearch, GeometryTable, RailPose,
-    TrackGeometry, WheelsetPose, MAX_CONTACTS,
+    RegionPatch, TrackGeometry, WheelsetPose, MAX_CONTACTS,
 };
 use crate::profile::{rail_by_name, wheel_by_name};
 use crate::track::irregularity::IrregularitySpec;
@@ -134,8 +134,14 @@ impl Default for BemOptions {
 /// The normal stage.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum NormalStage {
-    /// Hertz's approach–force law with the curvatures at the contact point
+    /// Hertz's law per interpenetration region: one equivalent Hertz patch with the region's
+    /// strip integral and load-weighted curvature ([`ContactSearch::hertz_regions`]); exact
+    /// Hertz for a Hertzian gap, continuous where the deepest point of a flat gap jumps
     Hertz,
+    /// Hertz's approach–force law at each gap minimum with the curvatures there; regions that
+    /// join are one patch at the deeper minimum (the classic point-contact law; the force
+    /// jumps where two minima of a near-conformal gap swap depth)
+    HertzPoint,
     /// boundary elements on the undeformed gap (prescribed approach)
     Bem(BemOptions),
 }
@@ -323,6 +329,9 @@ pub struct PatchResult {
     pub creep: Creepage,
     /// approach (penetration) [m]
     pub delta: f64,
+    /// elastic energy of the normal contact [J]: (2/5) Fn δ (Hertz), (1/2) k ∫ d² ds for a
+    /// region with the strip law Fn = k ∫ d ds
+    pub potential: f64,
     /// maximum pressure [Pa]
     pub pmax: f64,
     /// semi-axes a (rolling), b (lateral) [m] (BEM: radius of the circle of the contact area)
@@ -426,6 +435,8 @@ pub struct WheelRailContact {
     pub mu: f64,
     /// combined elastic constants
     pub material: Material,
+    /// strip stiffness of the region law (`normal: hertz`)
+    strip: hertz::StripStiffness,
     /// speed regularisation v_min [m/s]: V_r = √(V² + v_min²)
     pub v_min: f64,
     /// geometry table (`geometry: table`); `None`: online contact search
@@ -436,6 +447,19 @@ pub struct WheelRailContact {
     pub map: Option<MapOptions>,
     work: Mutex<Work>,
 }
+
+/// Largest deviation of the wheelset height from the table's rigid constraint [m] for which
+/// the table's first-order approach is used; beyond it (≈ 1.5 MN of Hertz load on a tread, or a
+/// wheel lifting) the online search takes over for that evaluation.
+pub const TABLE_MAX_DZ: f64 = 3e-4;
+/// Largest roll deviation from the table's rigid constraint [rad] (0.5 mrad: a wheel 0.4 mm
+/// above or below its constraint), as [`TABLE_MAX_DZ`].
+pub const TABLE_MAX_DROLL: f64 = 5e-4;
+
+/// Largest approach of a patch [m] accepted as elastic contact: Hertz at 1 mm on a tread carries
+/// ≈ 5 MN. Beyond it the wheel is inside the rail (a derailed wheelset, or a state no
+/// integrator step should have reached) and the evaluation is an error.
+pub const MAX_APPROACH: f64 = 1e-3;
 
 /// Smallest lateral Hertz curvature B used [1/m] (an equivalent radius of 20 m): (nearly)
 /// conformal or concave contact has no Hertz ellipse; the floor keeps the law defined there.
@@ -468,6 +492,30 @@ fn hertz_at_approach(ca: f64, cb: f64, delta: f64, mat: &Material) -> Option<her
         curv_a: ca,
         curv_b: cb,
     })
+}
+
+/// The Hertz stage's input for one patch: curvatures A, B [1/m], and either the approach −gap
+/// of the contact point (`force: None`, elastic energy (2/5) F δ) or the normal force [N] and
+/// elastic energy [J] of a strip-law region (the ellipse is Hertz's for that force).
+#[derive(Debug, Clone, Copy, Default)]
+struct HertzInput {
+    ca: f64,
+    cb: f64,
+    force: Option<f64>,
+    potential: Option<f64>,
+}
+
+impl HertzInput {
+    /// point contact at `cp`: its curvatures and approach
+    fn point(cp: &ContactPoint) -> Self {
+        let (ca, cb) = curvatures(cp);
+        Self {
+            ca,
+            cb,
+            force: None,
+            potential: None,
+        }
+    }
 }
 
 fn v3(a: [f64; 3]) -> Vector3<f64> {
@@ -573,6 +621,11 @@ impl WheelRailContact {
         let (l, h) = (row.lever[side], row.height[side]);
         let dphi = pose.roll - row.roll;
         let dz = pose.z - row.z;
+        if dz.abs() > TABLE_MAX_DZ || dphi.abs() > TABLE_MAX_DROLL {
+            // far from the rigid constraint the first-order approach is meaningless (the
+            // contact moves along the profiles): the online search takes over
+            return None;
+        }
         let (wy, wz) = (-dphi * h, dz + dphi * l);
         let yt = sigma * self.geometry.sides[side].rail_top;
         let (py, pz) = (ys + l - yt, row.z + h);
@@ -599,17 +652,47 @@ impl WheelRailContact {
         }))
     }
 
-    /// Online geometry: the penetrating patches of one wheel
-    /// ([`ContactSearch::penetrating_patches`]); returns their number, the points in `out`.
+    /// Online geometry: the patches of one wheel and their Hertz law (A, B [1/m], and the
+    /// elastic energy per unit normal force [m]); returns their number. `hertz`: one equivalent
+    /// patch per interpenetration region ([`ContactSearch::hertz_regions`]; `gap` = −δ_eq, B the
+    /// region's load-weighted lateral curvature), so that force and contact point are continuous
+    /// in the pose where the deepest point of a flat gap jumps. `hertz_point` and BEM: the gap
+    /// minima, regions that join as one patch at the deeper minimum
+    /// ([`ContactSearch::penetrating_patches`]; the BEM resolves the region itself).
     fn online_points(
         &self,
         side: usize,
         pose: &WheelsetPose,
         rail: &RailPose,
         out: &mut [ContactPoint; MAX_CONTACTS],
+        law: &mut [HertzInput; MAX_CONTACTS],
     ) -> usize {
-        self.search
-            .penetrating_patches(&self.geometry, side, pose, rail, None, out)
+        if let NormalStage::Hertz = self.normal {
+            let mut reg = [RegionPatch::default(); MAX_CONTACTS];
+            let strip = &self.strip;
+            let k = |a: f64, b: f64| strip.k(a.max(1e-3), b.max(B_MIN));
+            let n = self
+                .search
+                .hertz_regions(&self.geometry, side, pose, rail, &k, &mut reg);
+            for i in 0..n {
+                let (ca, _) = curvatures(&reg[i].point);
+                out[i] = reg[i].point;
+                law[i] = HertzInput {
+                    ca,
+                    cb: reg[i].curv_lat.max(B_MIN),
+                    force: Some(reg[i].force),
+                    potential: Some(reg[i].energy),
+                };
+            }
+            return n;
+        }
+        let n = self
+            .search
+            .penetrating_patches(&self.geometry, side, pose, rail, None, out);
+        for k in 0..n {
+            law[k] = HertzInput::point(&out[k]);
+        }
+        n
     }
 
     /// Solve all patches of one wheel; calls `f` per patch in contact. Returns the number of patches.
@@ -639,16 +722,18 @@ impl WheelRailContact {
         let (pose, dx) = Self::pose(ws, tr);
         let rail = self.rail_pose(side, ws);
         let mut pts = [ContactPoint::default(); MAX_CONTACTS];
+        let mut curv = [HertzInput::default(); MAX_CONTACTS];
         let np = match &self.table {
             Some(t) => match self.table_point(t, side, &pose, &rail) {
                 Some(Some(cp)) => {
                     pts[0] = cp;
+                    curv[0] = HertzInput::point(&cp);
                     1
                 }
                 Some(None) => 0,
-                None => self.online_points(side, &pose, &rail, &mut pts),
+                None => self.online_points(side, &pose, &rail, &mut pts, &mut curv),
             },
-            None => self.online_points(side, &pose, &rail, &mut pts),
+            None => self.online_points(side, &pose, &rail, &mut pts, &mut curv),
         };
         if np == 0 {
             return 0;
@@ -661,12 +746,12 @@ impl WheelRailContact {
         let mut n = 0;
         let mut work = match self.normal {
             NormalStage::Bem(_) => Some(self.work.lock().unwrap_or_else(|e| e.into_inner())),
-            NormalStage::Hertz => None,
+            NormalStage::Hertz | NormalStage::HertzPoint => None,
         };
         if let Some(w) = work.as_mut() {
             w.stamp += 1;
         }
-        for cp in &pts[..np] {
+        for (cp, &hl) in pts[..np].iter().zip(&curv[..np]) {
             let r = match (self.normal, work.as_mut()) {
                 (NormalStage::Bem(o), Some(w)) => {
                     let slot = w.slot(side, cp.wheel_s);
@@ -678,6 +763,7 @@ impl WheelRailContact {
                             &CreepLaw::Fastsim(Fastsim::default()),
                             side,
                             cp,
+                            HertzInput::point(cp),
                             dx,
                             ws,
                             tr,
@@ -687,7 +773,7 @@ impl WheelRailContact {
                         ),
                     }
                 }
-                _ => self.hertz_patch(&self.law, side, cp, dx, ws, tr, v, vr, map),
+                _ => self.hertz_patch(&self.law, side, cp, hl, dx, ws, tr, v, vr, map),
             };
             if let Some(r) = r {
                 f(&r);
@@ -697,13 +783,14 @@ impl WheelRailContact {
         n
     }
 
-    /// Hertz normal contact and a closed-form creep law at contact point `cp`.
+    /// Hertz normal contact (`hi`) and a closed-form creep law at contact point `cp`.
     #[allow(clippy::too_many_arguments)]
     fn hertz_patch(
         &self,
         law: &CreepLaw,
         side: usize,
         cp: &ContactPoint,
+        hi: HertzInput,
         dx: f64,
         ws: &MarkerState,
         tr: &MarkerState,
@@ -711,9 +798,11 @@ impl WheelRailContact {
         vr: f64,
         map: &mut MapSink,
     ) -> Option<PatchResult> {
-        let delta = -cp.gap;
-        let (ca, cb) = curvatures(cp);
-        let h = hertz_at_approach(ca, cb, delta, &self.material)?;
+        let h = match hi.force {
+            Some(f) => hertz::from_curvatures(hi.ca, hi.cb, f, &self.material).ok()?,
+            None => hertz_at_approach(hi.ca, hi.cb, -cp.gap, &self.material)?,
+        };
+        let delta = h.approach;
         let rt: Matrix3<f64> = tr.rot;
         let nn = rt * v3(cp.normal);
         let pc_t = Vector3::new(dx + cp.position[0], cp.position[1], cp.position[2]);
@@ -788,6 +877,7 @@ impl WheelRailContact {
             mz,
             creep,
             delta,
+            potential: hi.potential.unwrap_or(0.4 * h.force * delta),
             pmax: h.p_max,
             a: h.a,
             b: h.b,
@@ -975,6 +1065,8 @@ impl WheelRailContact {
             mz: m * sigma * tt.mz,
             creep,
             delta,
+            // Hertz's (2/5) Fn δ: the BEM's own ∫ p u dA / 2 differs little and is not formed
+            potential: 0.4 * tt.fn_ * delta,
             pmax: tt.p_max,
             a: r_eq,
             b: r_eq,
@@ -1022,6 +1114,32 @@ impl ForceElement for WheelRailContact {
         v
     }
     fn compute(&self, inp: &ForceInput, out: &mut ForceOutput) -> Energy {
+        self.compute_all(inp, out).0
+    }
+
+    fn compute_checked(&self, inp: &ForceInput, out: &mut ForceOutput) -> Result<Energy, String> {
+        let (e, deepest) = self.compute_all(inp, out);
+        match deepest {
+            Some((side, d)) if d > MAX_APPROACH => Err(format!(
+                "the {} wheel is {:.2} mm inside its rail (elastic contact ends at {} mm): derailed, or a state the motion cannot reach",
+                if side == 0 { "left" } else { "right" },
+                d * 1e3,
+                MAX_APPROACH * 1e3
+            )),
+            _ => Ok(e),
+        }
+    }
+}
+
+impl WheelRailContact {
+    /// All patches of both wheels: wrenches, channels, energy, and the deepest approach
+    /// (side, m) of any patch.
+    fn compute_all(
+        &self,
+        inp: &ForceInput,
+        out: &mut ForceOutput,
+    ) -> (Energy, Option<(usize, f64)>) {
+        let mut deepest: Option<(usize, f64)> = None;
         let (ws, tr) = (&inp.markers[0], &inp.markers[1]);
         let xt: Vector3<f64> = tr.rot.column(0).into_owned();
         let v = ws.v.dot(&xt);
@@ -1054,9 +1172,12 @@ impl ForceElement for WheelRailContact {
                 wr[slot].torque += (pc - at).cross(&f) + m;
                 wr[1].force -= f;
                 wr[1].torque -= (pc - tr.p).cross(&f) + m;
-                // Hertz: ∫F dδ = (2/5) F δ; frictional power −(F·Δv + Mz Δω_n), Δv = ξ V_r
-                e.potential += 0.4 * r.fn_ * r.delta;
+                // frictional power −(F·Δv + Mz Δω_n), Δv = ξ V_r
+                e.potential += r.potential;
                 e.dissipated -= (r.fx * r.creep.xi + r.fy * r.creep.eta + r.mz * r.creep.phi) * vr;
+                if deepest.is_none_or(|(_, d)| r.delta > d) {
+                    deepest = Some((side, r.delta));
+                }
                 sfn += r.fn_;
                 sfx += r.fx;
                 sfy += r.fy;
@@ -1077,7 +1198,7 @@ impl ForceElement for WheelRailContact {
             ch[2] = sfy;
             ch[3] = smz;
         }
-        e
+        (e, deepest)
     }
 }
 
@@ -1276,7 +1397,7 @@ pub fn check_stages(
                 "`bem` needs `tangential: exact` (the BEM pressure field feeds Kalker's exact theory); with fastsim, polach or kalker_linear use `normal: hertz`".into(),
             ))
         }
-        (NormalStage::Hertz, CreepLaw::Exact) => {
+        (NormalStage::Hertz | NormalStage::HertzPoint, CreepLaw::Exact) => {
             return Err((
                 "tangential",
                 "`exact` needs `normal: bem` (a pressure field on a grid); with `normal: hertz` the available laws are fastsim, polach, kalker_linear".into(),
@@ -1452,6 +1573,7 @@ impl WheelRailContact {
             normal: s.normal,
             law: s.law,
             mu: s.mu,
+            strip: hertz::StripStiffness::new(&material).map_err(|e| e.to_string())?,
             material,
             v_min: s.v_min,
             table,
@@ -1520,11 +1642,19 @@ fn build(ctx: &BuildContext) -> embers_framework::Result<Box<dyn ForceElement>> 
             }
             NormalStage::Hertz
         }
+        "hertz_point" => {
+            if p.bem.is_some() {
+                return Err(
+                    ctx.error_at("bem", "`bem` settings apply to `normal: bem` only".into())
+                );
+            }
+            NormalStage::HertzPoint
+        }
         "bem" => NormalStage::Bem(p.bem.unwrap_or_default()),
         n => {
             return Err(ctx.error_at(
                 "normal",
-                format!("unknown normal stage `{n}` (available: hertz, bem)"),
+                format!("unknown normal stage `{n}` (available: hertz, hertz_point, bem)"),
             ))
         }
     };
@@ -1635,7 +1765,7 @@ inventory::submit! {
             ParamDoc { name: "flange_back_spacing", unit: "m", doc: "distance between the wheels' inner faces", default: Some("1.360") },
             ParamDoc { name: "geometry", unit: "", doc: "geometry stage: online (contact search per evaluation, two-point contact) | table (rigid-constraint table built at start, primary contact only; normal approach from the deviation of z and roll from the rigid constraint)", default: Some("online") },
             ParamDoc { name: "table", unit: "m, rad", doc: "geometry: table only: {y_max [m], dy [m], yaw: [rad, uniformly spaced; empty = yaw ignored]}", default: Some("{y_max: 0.012, dy: 1.0e-4, yaw: []}") },
-            ParamDoc { name: "normal", unit: "", doc: "normal stage: hertz | bem (boundary elements at the prescribed approach; needs tangential: exact, geometry: online)", default: Some("hertz") },
+            ParamDoc { name: "normal", unit: "", doc: "normal stage: hertz (one equivalent Hertz patch per interpenetration region) | hertz_point (Hertz at each gap minimum) | bem (boundary elements at the prescribed approach; needs tangential: exact, geometry: online)", default: Some("hertz") },
             ParamDoc { name: "bem", unit: "m", doc: "normal: bem only: {dx, ds: element sizes [m], headroom: grid covers the interpenetration at headroom × approach, max_half_width [m]}", default: Some("{dx: 1.0e-3, ds: 1.0e-3, headroom: 1.6, max_half_width: 0.03}") },
             ParamDoc { name: "tangential", unit: "", doc: "creep law: fastsim | polach | kalker_linear (with normal: hertz) | exact (Kalker's exact steady rolling on the BEM field, with normal: bem)", default: Some("fastsim") },
             ParamDoc { name: "mu", unit: "", doc: "friction coefficient", default: Some("0.35") },

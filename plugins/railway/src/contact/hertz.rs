@@ -244,3 +244,42 @@ impl NormalContact for HertzNormal {
         })
     }
 }
+
+/// Strip stiffness k(A, B) [Pa] of the strip law F = ∫ k d dl of a contact region (d the
+/// normal interpenetration of a lateral strip, l the lateral arc length): the k for which a
+/// Hertzian gap d = δ − B l² gives Hertz's force, k = (3/4) K(A, B) √B with F = K δ^{3/2}
+/// (∫ d dl = (4/3) δ^{3/2} / √B). By the scaling of Hertz's solution K(A, B) = K(1, B/A)/√A,
+/// so k depends on B/A alone: tabulated once per material over 10⁻⁴ ≤ B/A ≤ 10⁴
+/// (linear in log(B/A), 64 nodes per decade: the interpolation error is below 1e-4),
+/// clamped outside.
+#[derive(Debug, Clone)]
+pub struct StripStiffness {
+    table: Vec<f64>,
+}
+
+const STRIP_LOG_MIN: f64 = -4.0;
+const STRIP_PER_DECADE: f64 = 64.0;
+
+impl StripStiffness {
+    /// The table for material `mat`.
+    pub fn new(mat: &Material) -> Result<Self, ContactError> {
+        let n = (8.0 * STRIP_PER_DECADE) as usize + 1;
+        let mut table = Vec::with_capacity(n);
+        for i in 0..n {
+            let r = 10f64.powf(STRIP_LOG_MIN + i as f64 / STRIP_PER_DECADE);
+            let u = from_curvatures(1.0, r, 1.0, mat)?;
+            table.push(0.75 * u.approach.powf(-1.5) * r.sqrt());
+        }
+        Ok(Self { table })
+    }
+
+    /// k [Pa] at curvatures A (rolling), B (lateral) [1/m], both > 0.
+    pub fn k(&self, curv_a: f64, curv_b: f64) -> f64 {
+        let u = ((curv_b / curv_a).log10() - STRIP_LOG_MIN) * STRIP_PER_DECADE;
+        let last = self.table.len() - 1;
+        let u = u.clamp(0.0, last as f64);
+        let i = (u as usize).min(last - 1);
+        let t = u - i as f64;
+        self.table[i] * (1.0 - t) + self.table[i + 1] * t
+    }
+}

@@ -235,6 +235,22 @@ pub fn run_file(path: &Path) -> anyhow::Result<Vec<InpResult>> {
     )?)
 }
 
+/// The wheel–rail (MODULE 1) cases of a CONTACT input file, set up but not solved: profiles,
+/// pose and load of each, to run other contact models on CONTACT's geometry. Cases that are
+/// not MODULE 1 are skipped.
+pub fn module1_cases(path: &Path) -> anyhow::Result<Vec<super::inp_wr::Module1Case>> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
+    let mut cases = Vec::new();
+    walk(
+        &text,
+        &path.display().to_string(),
+        path.parent(),
+        Some(&mut cases),
+    )?;
+    Ok(cases)
+}
+
 /// Run all cases of `.inp` text (`file` names it in messages); MODULE 1 profiles are looked up
 /// in the current directory.
 pub fn run_text(text: &str, file: &str) -> Result<Vec<InpResult>, ContactError> {
@@ -247,6 +263,16 @@ pub fn run_text_in(
     file: &str,
     dir: Option<&Path>,
 ) -> Result<Vec<InpResult>, ContactError> {
+    walk(text, file, dir, None)
+}
+
+/// Read and solve (or with `collect`, only set up the MODULE 1 cases of) `.inp` text.
+fn walk(
+    text: &str,
+    file: &str,
+    dir: Option<&Path>,
+    collect: Option<&mut Vec<super::inp_wr::Module1Case>>,
+) -> Result<Vec<InpResult>, ContactError> {
     let mut lines = Lines {
         lines: tokenize(text),
         pos: 0,
@@ -257,6 +283,10 @@ pub fn run_text_in(
     let mut normal = BemNormal::new(NormalSolverKind::Auto);
     let mut case = 0;
     let mut wr = super::inp_wr::WrState::default();
+    let collecting = collect.is_some();
+    if collecting {
+        wr.collect = Some(Vec::new());
+    }
     loop {
         let (ln, toks) = lines.next("MODULE line")?;
         let module: u32 = toks[0].parse().map_err(|_| {
@@ -309,6 +339,9 @@ pub fn run_text_in(
             Ok(()) => {}
             Err(e) => return Err(e),
         }
+        if collecting {
+            continue;
+        }
         out.push(match solve_case(&st, &mut normal, case) {
             Ok(r) => r,
             Err(ContactError::Unsupported(m)) => unsupported(case, 3, &m),
@@ -318,6 +351,9 @@ pub fn run_text_in(
                 )))
             }
         });
+    }
+    if let (Some(c), Some(v)) = (collect, wr.collect.take()) {
+        *c = v;
     }
     Ok(out)
 }

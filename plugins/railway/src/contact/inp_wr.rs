@@ -63,6 +63,28 @@ pub(crate) struct WrState {
     vel: [f64; 6],
     geo: Option<ContactGeometry>,
     unsupported: Option<String>,
+    /// set: `solve` records each case's set-up here instead of solving it
+    pub(crate) collect: Option<Vec<Module1Case>>,
+}
+
+/// The set-up of one MODULE 1 case, in the contact search's frame and SI units: what CONTACT
+/// solves, for other contact models to be run on the same geometry.
+#[derive(Debug, Clone)]
+pub struct Module1Case {
+    /// case number, from 1
+    pub case: usize,
+    /// profiles and track
+    pub geometry: ContactGeometry,
+    /// 0 left, 1 right wheel
+    pub side: usize,
+    /// wheelset pose (y, roll, yaw; `z` = 0, the height is found from the load)
+    pub pose: WheelsetPose,
+    /// rail displacement
+    pub rail: RailPose,
+    /// prescribed vertical force FZ on the rail [N]
+    pub fz: f64,
+    /// combined elastic constants (GG, POISS)
+    pub material: Material,
 }
 
 fn profile_line(
@@ -254,6 +276,23 @@ impl WrState {
             roll,
             yaw: -yaw,
         };
+        let rail = RailPose {
+            dy: -self.rail_dev[0] * mm,
+            dz: -self.rail_dev[1] * mm,
+            roll: self.rail_dev[2],
+        };
+        if let Some(c) = self.collect.as_mut() {
+            c.push(Module1Case {
+                case,
+                geometry: geo.clone(),
+                side,
+                pose,
+                rail,
+                fz,
+                material: mat,
+            });
+            return Ok(Vec::new());
+        }
         let [vs, vy, vz, vroll, vyaw, vpitch] = self.vel;
         // VPITCH is the spin about the (yawed, rolled) axle
         let e2 = [
@@ -265,11 +304,6 @@ impl WrState {
         let vel = WheelsetVelocity {
             v: [vs * mm, -vy * mm, -vz * mm],
             omega: [vroll + w * e2[0], w * e2[1], -vyaw + w * e2[2]],
-        };
-        let rail = RailPose {
-            dy: -self.rail_dev[0] * mm,
-            dz: -self.rail_dev[1] * mm,
-            roll: self.rail_dev[2],
         };
         let search = ContactSearch::default();
         // neighbouring interpenetration regions closer than D_SEP (and within A_SEP in contact

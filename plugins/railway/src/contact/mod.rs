@@ -41,6 +41,7 @@ pub use friction::FallingFriction;
 pub use grid::{ElementState, GapGrid, Grid};
 pub use hertz::{HertzNormal, HertzSolution};
 pub use influence::{InfluenceCache, InfluenceCoefficients};
+pub use inp_wr::Module1Case;
 pub use kalker_linear::KalkerLinear;
 pub use normal::{BemNormal, NormalSolverKind};
 pub use polach::Polach;

@@ -28,8 +28,8 @@ pub mod track;
 
 pub use gap::GapGrid;
 pub use search::{
-    ContactPoint, ContactSearch, RailPose, WheelContacts, WheelsetContact, WheelsetPose,
-    MAX_CONTACTS,
+    ContactPoint, ContactSearch, RailPose, RegionPatch, WheelContacts, WheelsetContact,
+    WheelsetPose, MAX_CONTACTS,
 };
 pub use table::{GeometryTable, TableRow};
 pub use track::{parse_inclination, GeometryError, TrackGeometry};

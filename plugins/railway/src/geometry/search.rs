@@ -9,6 +9,23 @@ use super::{ContactGeometry, GeometryError, SideGeometry};
 /// Most contact points reported per wheel.
 pub const MAX_CONTACTS: usize = 4;
 
+/// One interpenetration region of a wheel under a strip law ([`ContactSearch::hertz_regions`]).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RegionPatch {
+    /// Contact quantities at the region's load centre (`gap` is the undeformed gap there).
+    pub point: ContactPoint,
+    /// Normal force ∫ k d ds [N].
+    pub force: f64,
+    /// Elastic energy (1/2) ∫ k d² ds [J].
+    pub energy: f64,
+    /// ∫ d ds: vertical interpenetration over the lateral coordinate [m²].
+    pub strip_integral: f64,
+    /// Load-weighted lateral gap curvature B̄ in the tangent plane [1/m] (h = B̄ l²; ≥ 0).
+    pub curv_lat: f64,
+    /// Width of the region along the wheel profile (lateral coordinate) [m].
+    pub width: f64,
+}
+
 /// Wheelset position in the track frame (m, rad): lateral `y` (to the left), vertical `z` of the
 /// axle centre above the top-of-rail plane, roll `roll` (positive lifts the left wheel), yaw `yaw`
 /// (about the upward z axis).
@@ -412,6 +429,181 @@ impl ContactSearch {
                 out[n] = *cp;
                 n += 1;
             }
+        }
+        n
+    }
+
+    /// The interpenetration regions of one wheel at a given (penetrated) pose, each as one
+    /// strip-law patch ([`RegionPatch`]); ordered along the wheel profile. Returns their number,
+    /// the patches in `out`.
+    ///
+    /// A region is a connected stretch of the wheel's contact locus with a negative vertical gap
+    /// g(s), found from the penetrating gap minima and sampled on a fixed grid of half the scan
+    /// step (integrals of the piecewise-linear interpolant, to the zero crossings). Each strip carries the normal force
+    /// k d per unit width, d = −g the interpenetration: the integral of the normal
+    /// interpenetration over the arc length equals that of the vertical one over the lateral
+    /// coordinate (g_n = g cos δ, dl = ds / cos δ). The strip stiffness `k(A, B)` [Pa] comes from
+    /// the caller at the strip's own curvatures: A = cos α / 2r of the wheel there, B the
+    /// lateral gap curvature (second differences of the samples, turned into the tangent plane
+    /// by cos³ α, negative values counted as 0) — both fixed on the wheel profile, so a vertical
+    /// motion does work exactly against the strip energy (1/2) ∫ k d² ds. With
+    /// k = (3/4) K(A, B) √B (K of Hertz's F = K δ^{3/2}) a Hertzian gap gives Hertz's force to
+    /// the quadrature (≈ (h/2b)²). Every quantity is an integral over the region, so the force
+    /// and the load centre move continuously where the deepest point of a flat gap jumps: S1002
+    /// on 60E1 1:40 has such a double tread contact near the centred position, where a
+    /// point-Hertz patch at the deepest minimum halves the normal force in one step.
+    pub fn hertz_regions(
+        &self,
+        geo: &ContactGeometry,
+        side: usize,
+        pose: &WheelsetPose,
+        rail: &RailPose,
+        stiffness: &dyn Fn(f64, f64) -> f64,
+        out: &mut [RegionPatch; MAX_CONTACTS],
+    ) -> usize {
+        let fr = Frame::new(pose);
+        let sg = &geo.sides[side];
+        let sigma = if side == 0 { 1.0 } else { -1.0 };
+        let mut wc = WheelContacts::default();
+        self.scan_minima(geo, side, &fr, rail, &mut wc, false);
+        let (lo, hi) = sg.wheel.range();
+        let h = 0.5 * self.scan_step;
+        let kmax = ((hi - lo) / h).floor() as i64;
+        let gap = |k: i64| -> f64 {
+            if k < 0 || k > kmax {
+                f64::INFINITY
+            } else {
+                vgap(sg, sigma, rail, &fr, lo + k as f64 * h)
+            }
+        };
+        // each sample once: a window of the grid around the region's first minimum
+        const W: usize = 1024;
+        let mut memo = [f64::NAN; W];
+        let mut n = 0;
+        let mut last_end = i64::MIN;
+        for m in wc.as_slice() {
+            if !(m.gap_vertical < 0.0) || n == MAX_CONTACTS {
+                continue;
+            }
+            let k0 = ((m.wheel_s - lo) / h).round() as i64;
+            if k0 <= last_end {
+                continue; // inside the region already found
+            }
+            memo.fill(f64::NAN);
+            let base = k0 - (W / 2) as i64;
+            let memo = std::cell::RefCell::new(&mut memo);
+            let g = |k: i64| -> f64 {
+                let i = k - base;
+                if !(0..W as i64).contains(&i) {
+                    return gap(k);
+                }
+                let mut m = memo.borrow_mut();
+                let v = m[i as usize];
+                if v.is_nan() {
+                    let v = gap(k);
+                    m[i as usize] = v;
+                    v
+                } else {
+                    v
+                }
+            };
+            let (mut kl, mut kr) = (k0, k0);
+            if !(g(k0) < 0.0) {
+                // the minimum lies between grid nodes: start at the deeper neighbour
+                let k1 = if g(k0 - 1) < g(k0 + 1) {
+                    k0 - 1
+                } else {
+                    k0 + 1
+                };
+                if !(g(k1) < 0.0) {
+                    continue; // narrower than the grid step
+                }
+                (kl, kr) = (k1, k1);
+            }
+            while g(kl - 1) < 0.0 {
+                kl -= 1;
+            }
+            while g(kr + 1) < 0.0 {
+                kr += 1;
+            }
+            last_end = kr + 1;
+            // integrals of the piecewise-linear interpolant d⁺ of the node values (to the
+            // interpolated zero crossings), stiffness k and cos α constant per segment (means
+            // of its nodes inside): F = Σ k I_seg and V = ½ Σ k cos α J_seg with J_seg = ∫ d⁺²,
+            // so that −∂V/∂z = Σ k cos α I_seg, the vertical force of the strips, holds exactly
+            // for a vertical motion, nodes entering or leaving included
+            let node = |k: i64| -> (f64, f64, f64, f64) {
+                // (d, k, B, cos α) at node k; d ≤ 0 outside (−∞ where the rail ends)
+                let (gm, gc, gp) = (g(k - 1), g(k), g(k + 1));
+                if !(gc < 0.0) {
+                    return (-gc, 0.0, 0.0, 1.0);
+                }
+                let s = lo + k as f64 * h;
+                let (cos_a, radius) =
+                    locus(sg, sigma, &fr, s).map_or((1.0, 1.0), |l| (1.0 / l.df.hypot(1.0), l.r));
+                let curv_v = if gm.is_finite() && gp.is_finite() {
+                    ((gm - 2.0 * gc + gp) / (2.0 * h * h)).max(0.0)
+                } else {
+                    0.0
+                };
+                let b = curv_v * cos_a * cos_a * cos_a;
+                (-gc, stiffness(0.5 * cos_a / radius, b), b, cos_a)
+            };
+            let mut r = RegionPatch::default();
+            let (mut s_mom, mut b_mom) = (0.0, 0.0);
+            let mut n0 = node(kl - 1);
+            for k in kl - 1..=kr {
+                let n1 = node(k + 1);
+                let ((d0, k0, b0, c0), (d1, k1, b1, c1)) = (n0, n1);
+                let s0 = lo + k as f64 * h;
+                // (∫ d, ∫ d², centroid offset from s0, k, B, cos α) of the segment [s0, s0 + h]
+                let seg = if d0 > 0.0 && d1 > 0.0 {
+                    let i = 0.5 * h * (d0 + d1);
+                    let j = h * (d0 * d0 + d0 * d1 + d1 * d1) / 3.0;
+                    let xc = h * (d0 + 2.0 * d1) / (3.0 * (d0 + d1));
+                    Some((i, j, xc, 0.5 * (k0 + k1), 0.5 * (b0 + b1), 0.5 * (c0 + c1)))
+                } else if d0 > 0.0 {
+                    let c = if d1.is_finite() { d0 / (d0 - d1) } else { 0.0 };
+                    Some((
+                        0.5 * d0 * c * h,
+                        d0 * d0 * c * h / 3.0,
+                        c * h / 3.0,
+                        k0,
+                        b0,
+                        c0,
+                    ))
+                } else if d1 > 0.0 {
+                    let c = if d0.is_finite() { d1 / (d1 - d0) } else { 0.0 };
+                    Some((
+                        0.5 * d1 * c * h,
+                        d1 * d1 * c * h / 3.0,
+                        h - c * h / 3.0,
+                        k1,
+                        b1,
+                        c1,
+                    ))
+                } else {
+                    None
+                };
+                if let Some((i, j, xc, ks, bs, cs)) = seg {
+                    r.strip_integral += i;
+                    r.force += ks * i;
+                    // ½ ∫ k d_n² dl = ½ ∫ k d² cos α ds (d_n = d cos α, dl = ds / cos α)
+                    r.energy += 0.5 * ks * cs * j;
+                    s_mom += ks * i * (s0 + xc);
+                    b_mom += ks * i * bs;
+                }
+                n0 = n1;
+            }
+            if !(r.force > 0.0) {
+                continue;
+            }
+            s_mom /= r.force;
+            r.curv_lat = b_mom / r.force;
+            r.point = contact_point(sg, sigma, rail, &fr, s_mom, false);
+            r.width = (kr - kl) as f64 * h;
+            out[n] = r;
+            n += 1;
         }
         n
     }

@@ -213,6 +213,84 @@ fn table_geometry_gives_the_online_normal_force() {
 }
 
 #[test]
+fn table_geometry_on_displaced_rails_gives_the_online_normal_force() {
+    // Rails displaced as an irregularity displaces them — both 2 mm up and 1 mm to the left
+    // (vertical and lateral alignment), the left 0.75 mm higher than the right (cross level
+    // 0.5 mrad; a gauge change is the lateral offset of one rail, tested above) — and the
+    // wheelset at the rigid constraint of that displaced track, lowered 50 µm (online contact
+    // search, `ContactSearch::rigid` with the rails): the table, looked up in the plane of the
+    // displaced rails (`table_point_on_track`), against the online point law at the same pose,
+    // y ∈ [−6, 6] mm, away from contact jumps and two-patch poses as the undisplaced comparison
+    // above. Vertical and lateral offsets alone: 0.77 % (as undisplaced). The cross level turns
+    // the rail heads against the wheels (the rails are translated, the wheelset rolls), which
+    // the table takes to first order; in the near-conformal tread contact the contact point
+    // moves along the profiles by θ/2B and the error grows as θ²: measured 13 % at 2 mrad on the
+    // left wheel near the contact jump, 2.1 % at 0.5 mrad. Bound 3 %: for larger cross levels
+    // the online search is the model.
+    let geo = geometry();
+    let rails = [
+        RailPose {
+            dy: 1e-3,
+            dz: 2.375e-3,
+            roll: 0.0,
+        },
+        RailPose {
+            dy: 1e-3,
+            dz: 1.625e-3,
+            roll: 0.0,
+        },
+    ];
+    let off: Arc<dyn RailOffsets> = Arc::new(Constant(rails));
+    let tab = element(Settings {
+        rails: Some(off.clone()),
+        ..table_settings()
+    });
+    let online = element(Settings {
+        rails: Some(off),
+        normal: NormalStage::HertzPoint,
+        ..Settings::default()
+    });
+    let table = tab.table.clone().unwrap();
+    let search = ContactSearch::default();
+    let (mut worst, mut n) = (0.0f64, 0);
+    for k in -24..=24 {
+        let ym = 0.5 * (rails[0].dy + rails[1].dy);
+        let y = k as f64 * 2.5e-4 + ym;
+        let wc = search.rigid(&geo, y, 0.0, &rails).unwrap();
+        // the table's argument: the lateral position in the plane of the rails, the axle
+        // centre turned with the cross level (0.46 m above the rails: 0.9 mm per 2 mrad)
+        let b = geo.sides[0].rail_top;
+        let theta = (rails[0].dz - rails[1].dz) / (2.0 * b);
+        let zm = 0.5 * (rails[0].dz + rails[1].dz);
+        if near_jump(&table, y - ym + theta * (wc.pose.z - zm)) {
+            continue;
+        }
+        let ws = state(y, wc.pose.z - 5e-5, wc.pose.roll, 0.0, 0.0, 0.0, 0.0);
+        let two = (0..2).any(|s| {
+            let mut c = 0;
+            online.solve_side(s, &ws, &MarkerState::default(), |_| c += 1);
+            c > 1
+        });
+        if two {
+            continue;
+        }
+        let (a, b) = (run(&online, ws.clone()), run(&tab, ws));
+        for s in ["left", "right"] {
+            let (fo, ft) = (a.ch(&format!("{s}.fn")), b.ch(&format!("{s}.fn")));
+            assert!(fo > 0.0, "{s} y = {y}: no contact");
+            worst = worst.max(rel(ft, fo));
+            n += 1;
+        }
+    }
+    println!(
+        "displaced rails: {n} wheel loads compared, worst |ΔFn|/Fn = {:.3} %",
+        worst * 100.0
+    );
+    assert!(n > 40);
+    assert!(worst < 0.03, "worst {worst}");
+}
+
+#[test]
 fn lateral_rail_offset_equals_the_opposite_wheelset_shift() {
     // Both rails shifted to the left by d = 1 mm is the same contact as the wheelset shifted by
     // −d on ideal rails (the geometry is invariant under a common lateral translation); the

@@ -652,6 +652,55 @@ impl WheelRailContact {
         }))
     }
 
+    /// Table geometry on a track whose two rails are displaced (irregularities): the table is
+    /// looked up in the plane of the displaced rails, the pose relative to it. The rails' mean
+    /// lateral and vertical offsets (y_m, z_m) and their cross level θ = (dz_L − dz_R)/(2 b)
+    /// (b the half distance of the rail tops) define that plane; the wheelset pose in it is
+    /// y' = y − y_m + θ (z − z_m), z' = z − z_m − θ (y − y_m), φ' = φ − θ, and what is left of
+    /// each rail is its lateral offset from the mean and its own roll less θ. The contact point
+    /// found there is turned back by θ. So a vertical or cross-level irregularity, which the
+    /// wheelset follows, does not count as a deviation from the table's rigid constraint (the
+    /// linearisation of [`Self::table_point`] is about the constraint, and a 3 mm vertical
+    /// offset of both rails is no 3 mm interpenetration).
+    pub fn table_point_on_track(
+        &self,
+        t: &GeometryTable,
+        side: usize,
+        pose: &WheelsetPose,
+        ws: &MarkerState,
+    ) -> Option<Option<ContactPoint>> {
+        let (rl, rr) = (self.rail_pose(0, ws), self.rail_pose(1, ws));
+        let b = 0.5 * (self.geometry.sides[0].rail_top + self.geometry.sides[1].rail_top);
+        let theta = (rl.dz - rr.dz) / (2.0 * b);
+        let (ym, zm) = (0.5 * (rl.dy + rr.dy), 0.5 * (rl.dz + rr.dz));
+        let (st, ct) = theta.sin_cos();
+        let (py, pz) = (pose.y - ym, pose.z - zm);
+        let local = WheelsetPose {
+            y: ct * py + st * pz,
+            z: -st * py + ct * pz,
+            roll: pose.roll - theta,
+            yaw: pose.yaw,
+        };
+        let own = if side == 0 { rl } else { rr };
+        let rail = RailPose {
+            dy: own.dy - ym,
+            dz: 0.0,
+            roll: own.roll - theta,
+        };
+        let cp = match self.table_point(t, side, &local, &rail)? {
+            Some(cp) => cp,
+            None => return Some(None),
+        };
+        // back into the track frame: p = o + R(θ) p', n = R(θ) n'
+        let turn = |v: [f64; 3]| [v[0], ct * v[1] - st * v[2], st * v[1] + ct * v[2]];
+        let p = turn(cp.position);
+        Some(Some(ContactPoint {
+            position: [p[0], p[1] + ym, p[2] + zm],
+            normal: turn(cp.normal),
+            ..cp
+        }))
+    }
+
     /// Online geometry: the patches of one wheel and their Hertz law (A, B [1/m], and the
     /// elastic energy per unit normal force [m]); returns their number. `hertz`: one equivalent
     /// patch per interpenetration region ([`ContactSearch::hertz_regions`]; `gap` = −δ_eq, B the
@@ -724,7 +773,7 @@ impl WheelRailContact {
         let mut pts = [ContactPoint::default(); MAX_CONTACTS];
         let mut curv = [HertzInput::default(); MAX_CONTACTS];
         let np = match &self.table {
-            Some(t) => match self.table_point(t, side, &pose, &rail) {
+            Some(t) => match self.table_point_on_track(t, side, &pose, ws) {
                 Some(Some(cp)) => {
                     pts[0] = cp;
                     curv[0] = HertzInput::point(&cp);

@@ -344,12 +344,15 @@ fn lateral_rail_offset_equals_the_opposite_wheelset_shift() {
 
 #[test]
 fn vertical_rail_offset_changes_the_wheel_load_as_hertz_predicts() {
-    // Left rail raised by 15 µm under the centred wheelset lowered 60 µm: the left wheel's
+    // Left rail raised by 15 µm under the wheelset at y = 2 mm lowered 60 µm (not centred:
+    // there S1002/60E1 1:40 has its double tread contact, and the table, looked up in the plane
+    // of the rails 4.6 µm off its row at y = 0, interpolates across that jump: 0.15 %): the left wheel's
     // vertical interpenetration grows to 75 µm, its normal approach to 75 µm·cos δ (the gap
     // minimum does not move along the profile under a vertical shift), the load is Hertz's
     // F(δ) with the geometry's curvatures (stand-alone solver); the right wheel is unchanged.
     let geo = geometry();
-    let wc = touching(&geo, 0.0);
+    let y0 = 2e-3;
+    let wc = touching(&geo, y0);
     let mat = material();
     let (dz0, dzr) = (6e-5, 1.5e-5);
     let off: Arc<dyn RailOffsets> = Arc::new(Constant([
@@ -381,14 +384,22 @@ fn vertical_rail_offset_changes_the_wheel_load_as_hertz_predicts() {
             rails: Some(off.clone()),
             ..base
         });
-        let e = run(&el, state(0.0, wc.pose.z - dz0, 0.0, 0.0, 0.0, 0.0, 0.0));
+        let e = run(
+            &el,
+            state(y0, wc.pose.z - dz0, wc.pose.roll, 0.0, 0.0, 0.0, 0.0),
+        );
         let (fl, fr) = (e.ch("left.fn"), e.ch("right.fn"));
         let (el_, er_) = (expect(0, dz0 + dzr), expect(1, dz0));
         println!(
             "table {table}: left {fl:.1} N (Hertz {el_:.1}), right {fr:.1} N (Hertz {er_:.1})"
         );
-        assert!(rel(fl, el_) < 1e-4 && rel(fr, er_) < 1e-4);
-        assert!(fl > 1.3 * fr);
+        // online exact (the gap minimum does not move under a vertical offset); the table to its
+        // interpolation between rows 0.1 mm apart, here 4.6 µm off a row (the cross level of
+        // the one-sided offset turns the plane of the rails): 1e-3 (measured 2.6e-4)
+        let tol = if table { 1e-3 } else { 1e-4 };
+        assert!(rel(fl, el_) < tol && rel(fr, er_) < tol);
+        // the raised rail carries more than without the offset
+        assert!(fl > 1.3 * expect(0, dz0));
     }
 }
 

@@ -70,8 +70,61 @@ fn curvature_ratio(m: f64) -> (f64, f64, f64) {
     ((e / (1.0 - m) - k) / (k - e), k, e)
 }
 
-/// Eccentricity parameter m = e² for a ratio of curvatures r = C_minor/C_major ≥ 1 (bisection).
+/// Eccentricity parameter m = e² for a ratio of curvatures r = C_minor/C_major ≥ 1: a start from
+/// a table of ln q over ln r (q = 1 − m), refined by the secant method on
+/// ln ρ(q) − ln r to 1e-13 in ln q (3–4 elliptic integrals instead of the bisection's 50);
+/// outside the table (r > 10⁸) the bisection.
 fn eccentricity_for_ratio(r: f64) -> f64 {
+    if r <= 1.0 + 1e-14 {
+        return 0.0;
+    }
+    let lr = r.ln();
+    let t = ratio_table();
+    let u = lr / RATIO_STEP;
+    if !(u < (t.len() - 1) as f64) {
+        return eccentricity_bisection(r);
+    }
+    let i = u as usize;
+    let f = u - i as f64;
+    // ln q ≤ 0 (m ≥ 0) throughout
+    let g = |lq: f64| curvature_ratio(1.0 - lq.min(0.0).exp()).0.ln() - lr;
+    let mut x0 = (t[i] * (1.0 - f) + t[i + 1] * f).min(0.0);
+    let mut x1 = x0 - 1e-6;
+    let (mut g0, mut g1) = (g(x0), g(x1));
+    for _ in 0..20 {
+        if g1 == g0 || (x1 - x0).abs() < 1e-13 {
+            break;
+        }
+        let x2 = x1 - g1 * (x1 - x0) / (g1 - g0);
+        (x0, g0) = (x1, g1);
+        x1 = x2.min(0.0);
+        g1 = g(x1);
+    }
+    if !(x1.is_finite() && g1.abs() < 1e-10) {
+        return eccentricity_bisection(r);
+    }
+    1.0 - x1.min(0.0).exp()
+}
+
+/// Step of the start table in ln r.
+const RATIO_STEP: f64 = 0.05;
+
+/// ln q at ln r = i · RATIO_STEP, 0 ≤ ln r ≤ ln 10⁸ (bisection, once per process).
+fn ratio_table() -> &'static [f64] {
+    static TABLE: std::sync::OnceLock<Vec<f64>> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        let n = (8.0 * std::f64::consts::LN_10 / RATIO_STEP).ceil() as usize + 1;
+        (0..n)
+            .map(|i| {
+                let m = eccentricity_bisection((i as f64 * RATIO_STEP).exp());
+                (1.0 - m).ln()
+            })
+            .collect()
+    })
+}
+
+/// Eccentricity parameter m for a curvature ratio r ≥ 1 by bisection in ln(1 − m).
+fn eccentricity_bisection(r: f64) -> f64 {
     if r <= 1.0 + 1e-14 {
         return 0.0;
     }
@@ -281,5 +334,33 @@ impl StripStiffness {
         let i = (u as usize).min(last - 1);
         let t = u - i as f64;
         self.table[i] * (1.0 - t) + self.table[i + 1] * t
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tabulated_start_and_secant_give_the_bisection() {
+        // the secant refinement must land on the bisection's root across the ratios of
+        // wheel–rail contact (1–10³) and beyond, to 10⁶: 1e-9 in ln q (the relative error of
+        // the minor semi-axis); measured 1e-11 up to r = 1.5e4 and 1.2e-10 at 1.4e5, where ρ(q)
+        // is flat in q and the elliptic integrals' round-off decides
+        let mut worst = 0.0f64;
+        for i in 0..267 {
+            let r = 10f64.powf(i as f64 * 0.0225) * (1.0 + 1e-3 * (i % 7) as f64);
+            // and the nearly circular contact just above r = 1
+            let r = if i % 50 == 0 {
+                1.0 + 1e-8 * (i + 1) as f64
+            } else {
+                r
+            };
+            let (a, b) = (eccentricity_for_ratio(r), eccentricity_bisection(r));
+            let (qa, qb) = ((1.0 - a).ln(), (1.0 - b).ln());
+            worst = worst.max((qa - qb).abs());
+        }
+        assert!(worst < 1e-9, "worst {worst}");
+        assert_eq!(eccentricity_for_ratio(1e9), eccentricity_bisection(1e9));
     }
 }

@@ -694,11 +694,14 @@ fn energy_balance_of_a_running_wheelset() {
 }
 
 #[test]
-#[ignore = "11 s; documents a known limitation (measured 3.1 % of the dissipated energy)"]
+#[ignore = "11 s; documents a known limitation (measured 4.2 % of the dissipated energy with the region law, 3.1 % with the point law)"]
 fn energy_balance_with_lateral_motion() {
     // With lateral motion the contact point moves along the profiles and the Hertz constant
     // K(y) of F = K δ^{3/2} changes with it: (2/5)·Fn·δ is then not an exact potential of the
     // normal force (∂V/∂y ≠ −F_y by the term (2/5)(∂K/∂y)δ^{5/2}), the balance closes to a few per cent.
+    // The region law (the default stage here) is in the same position: its strips' energy
+    // ½∫k d_n² dl is exact for vertical motion only (the strips' stiffness and angle move
+    // with y); measured 4.2 % against the point law's 3.1 %.
     let (wd, worst) = energy_run(1e-3, 1e-3, 1.0);
     assert!(wd > 0.0);
     assert!(

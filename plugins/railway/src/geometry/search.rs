@@ -439,14 +439,16 @@ impl ContactSearch {
     ///
     /// A region is a connected stretch of the wheel's contact locus with a negative vertical gap
     /// g(s), found from the penetrating gap minima and sampled on a fixed grid of half the scan
-    /// step (integrals of the piecewise-linear interpolant, to the zero crossings). Each strip carries the normal force
-    /// k d per unit width, d = −g the interpenetration: the integral of the normal
+    /// step (integrals of the piecewise-linear interpolant, to the zero crossings). Each strip
+    /// carries the normal force k d per unit width, d = −g the interpenetration: the integral of
+    /// the normal
     /// interpenetration over the arc length equals that of the vertical one over the lateral
     /// coordinate (g_n = g cos δ, dl = ds / cos δ). The strip stiffness `k(A, B)` [Pa] comes from
     /// the caller at the strip's own curvatures: A = cos α / 2r of the wheel there, B the
     /// lateral gap curvature (second differences of the samples, turned into the tangent plane
     /// by cos³ α, negative values counted as 0) — both fixed on the wheel profile, so a vertical
-    /// motion does work exactly against the strip energy (1/2) ∫ k d² ds. With
+    /// motion does work exactly against the strip energy (1/2) ∫ k d_n² dl = (1/2) ∫ k d² cos α ds.
+    /// With
     /// k = (3/4) K(A, B) √B (K of Hertz's F = K δ^{3/2}) a Hertzian gap gives Hertz's force to
     /// the quadrature (≈ (h/2b)²). Every quantity is an integral over the region, so the force
     /// and the load centre move continuously where the deepest point of a flat gap jumps: S1002

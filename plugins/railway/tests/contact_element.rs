@@ -746,6 +746,55 @@ fn hertz_potential_is_exact_vertically_not_laterally() {
     assert!(rel(-dvdy, fy) < 0.1 && fy < 0.0 && dvdy > 0.0);
 }
 
+/// A wheelset 2 mm inside its rails (a derailed one, or a state no step should reach) is an
+/// error of the evaluation naming the element and the wheel, for both Hertz stages; 0.5 mm is
+/// still elastic contact (`MAX_APPROACH` = 1 mm).
+#[test]
+fn a_wheel_deep_inside_its_rail_is_an_error() {
+    let geo = geometry();
+    let wc = touching(&geo, 0.0);
+    for normal in [NormalStage::Hertz, NormalStage::HertzPoint] {
+        let el = WheelRailContact::new(
+            &Settings {
+                normal,
+                ..Settings::default()
+            },
+            [0, 1],
+        )
+        .unwrap();
+        let eval = |dz: f64| {
+            let markers = [
+                MarkerState {
+                    p: Vector3::new(0.0, 0.0, wc.pose.z - dz),
+                    ..Default::default()
+                },
+                MarkerState::default(),
+            ];
+            let mut wrenches = [Wrench::default(); 2];
+            let mut channels = vec![0.0; el.channel_names().len()];
+            let mut z: [f64; 0] = [];
+            let inp = ForceInput {
+                t: 0.25,
+                markers: &markers,
+                z: &[],
+            };
+            let mut out = ForceOutput {
+                wrenches: &mut wrenches,
+                z_dot: &mut z,
+                channels: &mut channels,
+            };
+            evaluate("contact_ws1", &el, &inp, &mut out)
+        };
+        assert!(eval(5e-4).is_ok());
+        let e = eval(2e-3).unwrap_err();
+        println!("{e}");
+        assert!(
+            e.contains("contact_ws1") && e.contains("inside its rail") && e.contains("t = 0.25"),
+            "{e}"
+        );
+    }
+}
+
 /// bad input: a track whose gauge puts the wheels beside the rails (1.70 m with a 1.360 m flange
 /// back spacing) is refused when the element is built, with the reason and the parameters
 #[test]

@@ -217,11 +217,9 @@ impl Dopri5 {
                 return Err(refused.unwrap_or(IntegratorError::StepTooSmall { t: self.t, h }));
             }
             let t = self.t;
-            macro_rules! stage {
-                ($s:expr, $c:expr, $($a:expr => $j:expr),+) => {
-                    for i in 0..n {
-                        self.y_stage[i] = self.y[i] + h * (0.0 $(+ $a * self.k[$j][i])+);
-                    }
+            // evaluate stage `s` at t + c h, or reject the step with the refusal kept
+            macro_rules! eval {
+                ($s:expr, $c:expr) => {
                     if let Err(e) = self.rhs(sys, t + $c * h, $s) {
                         refused = Some(e);
                         self.reject = true;
@@ -229,6 +227,14 @@ impl Dopri5 {
                         h *= 0.25;
                         continue;
                     }
+                };
+            }
+            macro_rules! stage {
+                ($s:expr, $c:expr, $($a:expr => $j:expr),+) => {
+                    for i in 0..n {
+                        self.y_stage[i] = self.y[i] + h * (0.0 $(+ $a * self.k[$j][i])+);
+                    }
+                    eval!($s, $c);
                 };
             }
             stage!(1, C2, A21 => 0);
@@ -246,13 +252,7 @@ impl Dopri5 {
                         + A76 * k[5][i]);
             }
             self.y_stage.copy_from_slice(&self.y_new);
-            if let Err(e) = self.rhs(sys, t + h, 6) {
-                refused = Some(e);
-                self.reject = true;
-                self.stats.rejected += 1;
-                h *= 0.25;
-                continue;
-            }
+            eval!(6, 1.0);
             let mut err = 0.0;
             for i in 0..n {
                 let k = &self.k;

@@ -70,12 +70,18 @@ struct Eval {
 }
 
 fn run(el: &WheelRailContact, ws: MarkerState) -> Eval {
+    try_run(el, ws, 0.0, "contact").unwrap()
+}
+
+/// One evaluation of `el` (named `name`) at time `t` [s], the error of the framework's
+/// `evaluate` passed on.
+fn try_run(el: &WheelRailContact, ws: MarkerState, t: f64, name: &str) -> Result<Eval, String> {
     let markers = [ws, MarkerState::default()];
     let mut wrenches = [Wrench::default(); 2];
     let mut channels = vec![0.0; el.channel_names().len()];
     let mut z: [f64; 0] = [];
     let inp = ForceInput {
-        t: 0.0,
+        t,
         markers: &markers,
         z: &[],
     };
@@ -84,13 +90,13 @@ fn run(el: &WheelRailContact, ws: MarkerState) -> Eval {
         z_dot: &mut z,
         channels: &mut channels,
     };
-    let e = evaluate("contact", el, &inp, &mut out).unwrap();
-    Eval {
+    let e = evaluate(name, el, &inp, &mut out)?;
+    Ok(Eval {
         wrenches,
         channels,
         potential: e.potential,
         dissipated: e.dissipated,
-    }
+    })
 }
 
 fn ch(el: &WheelRailContact, e: &Eval, side: &str, name: &str) -> f64 {
@@ -763,30 +769,16 @@ fn a_wheel_deep_inside_its_rail_is_an_error() {
         )
         .unwrap();
         let eval = |dz: f64| {
-            let markers = [
-                MarkerState {
-                    p: Vector3::new(0.0, 0.0, wc.pose.z - dz),
-                    ..Default::default()
-                },
-                MarkerState::default(),
-            ];
-            let mut wrenches = [Wrench::default(); 2];
-            let mut channels = vec![0.0; el.channel_names().len()];
-            let mut z: [f64; 0] = [];
-            let inp = ForceInput {
-                t: 0.25,
-                markers: &markers,
-                z: &[],
+            let ws = MarkerState {
+                p: Vector3::new(0.0, 0.0, wc.pose.z - dz),
+                ..Default::default()
             };
-            let mut out = ForceOutput {
-                wrenches: &mut wrenches,
-                z_dot: &mut z,
-                channels: &mut channels,
-            };
-            evaluate("contact_ws1", &el, &inp, &mut out)
+            try_run(&el, ws, 0.25, "contact_ws1")
         };
         assert!(eval(5e-4).is_ok());
-        let e = eval(2e-3).unwrap_err();
+        let Err(e) = eval(2e-3) else {
+            panic!("2 mm inside the rail accepted")
+        };
         println!("{e}");
         assert!(
             e.contains("contact_ws1") && e.contains("inside its rail") && e.contains("t = 0.25"),

@@ -150,17 +150,12 @@ fn material(nu: f64) -> Material {
 }
 
 /// The `wheel_rail_contact` element entry (flow style) for wheelset marker `ws`.
-/// The contact element on the validation profiles; `extra` adds settings (`normal: hertz`
-/// unless it names another stage).
+/// The contact element on the validation profiles (the default normal stage, `hertz`); `extra`
+/// adds settings.
 fn contact_yaml(name: &str, ws: &str, extra: &str) -> String {
     let (w, r) = profiles();
-    let normal = if extra.contains("normal:") {
-        ""
-    } else {
-        ", normal: hertz"
-    };
     format!(
-        "  - {{name: {name}, type: wheel_rail_contact, wheelset: {ws}, track: track, wheel: \"{w}\", rail: \"{r}\", gauge: {g}, inclination: 0, rolling_radius: {R0}{normal}{extra}}}\n",
+        "  - {{name: {name}, type: wheel_rail_contact, wheelset: {ws}, track: track, wheel: \"{w}\", rail: \"{r}\", gauge: {g}, inclination: 0, rolling_radius: {R0}{extra}}}\n",
         g = gauge()
     )
 }

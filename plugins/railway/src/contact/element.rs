@@ -494,15 +494,14 @@ fn hertz_at_approach(ca: f64, cb: f64, delta: f64, mat: &Material) -> Option<her
     })
 }
 
-/// The Hertz stage's input for one patch: curvatures A, B [1/m], and either the approach −gap
-/// of the contact point (`force: None`, elastic energy (2/5) F δ) or the normal force [N] and
-/// elastic energy [J] of a strip-law region (the ellipse is Hertz's for that force).
+/// The Hertz stage's input for one patch: curvatures A, B [1/m], and for a strip-law region its
+/// normal force [N] and elastic energy [J] (the ellipse is Hertz's for that force); without a
+/// region, the approach −gap of the contact point and the energy (2/5) F δ.
 #[derive(Debug, Clone, Copy, Default)]
 struct HertzInput {
     ca: f64,
     cb: f64,
-    force: Option<f64>,
-    potential: Option<f64>,
+    region: Option<(f64, f64)>,
 }
 
 impl HertzInput {
@@ -512,8 +511,7 @@ impl HertzInput {
         Self {
             ca,
             cb,
-            force: None,
-            potential: None,
+            region: None,
         }
     }
 }
@@ -667,9 +665,16 @@ impl WheelRailContact {
         t: &GeometryTable,
         side: usize,
         pose: &WheelsetPose,
+        own: &RailPose,
         ws: &MarkerState,
     ) -> Option<Option<ContactPoint>> {
-        let (rl, rr) = (self.rail_pose(0, ws), self.rail_pose(1, ws));
+        // `own` is this side's rail; the other one from the offsets
+        let other = self.rail_pose(1 - side, ws);
+        let (rl, rr) = if side == 0 {
+            (*own, other)
+        } else {
+            (other, *own)
+        };
         let b = 0.5 * (self.geometry.sides[0].rail_top + self.geometry.sides[1].rail_top);
         let theta = (rl.dz - rr.dz) / (2.0 * b);
         let (ym, zm) = (0.5 * (rl.dy + rr.dy), 0.5 * (rl.dz + rr.dz));
@@ -681,7 +686,6 @@ impl WheelRailContact {
             roll: pose.roll - theta,
             yaw: pose.yaw,
         };
-        let own = if side == 0 { rl } else { rr };
         let rail = RailPose {
             dy: own.dy - ym,
             dz: 0.0,
@@ -701,13 +705,13 @@ impl WheelRailContact {
         }))
     }
 
-    /// Online geometry: the patches of one wheel and their Hertz law (A, B [1/m], and the
-    /// elastic energy per unit normal force [m]); returns their number. `hertz`: one equivalent
-    /// patch per interpenetration region ([`ContactSearch::hertz_regions`]; `gap` = −δ_eq, B the
-    /// region's load-weighted lateral curvature), so that force and contact point are continuous
-    /// in the pose where the deepest point of a flat gap jumps. `hertz_point` and BEM: the gap
-    /// minima, regions that join as one patch at the deeper minimum
-    /// ([`ContactSearch::penetrating_patches`]; the BEM resolves the region itself).
+    /// Online geometry: the patches of one wheel and their Hertz input; returns their number.
+    /// `hertz`: one strip-law patch per interpenetration region
+    /// ([`ContactSearch::hertz_regions`]: force, energy, load centre and load-weighted lateral
+    /// curvature), so that force and contact point are continuous in the pose where the deepest
+    /// point of a flat gap jumps. `hertz_point` and BEM: the gap minima, regions that join as
+    /// one patch at the deeper minimum ([`ContactSearch::penetrating_patches`]; the BEM resolves
+    /// the region itself).
     fn online_points(
         &self,
         side: usize,
@@ -729,8 +733,7 @@ impl WheelRailContact {
                 law[i] = HertzInput {
                     ca,
                     cb: reg[i].curv_lat.max(B_MIN),
-                    force: Some(reg[i].force),
-                    potential: Some(reg[i].energy),
+                    region: Some((reg[i].force, reg[i].energy)),
                 };
             }
             return n;
@@ -773,7 +776,7 @@ impl WheelRailContact {
         let mut pts = [ContactPoint::default(); MAX_CONTACTS];
         let mut curv = [HertzInput::default(); MAX_CONTACTS];
         let np = match &self.table {
-            Some(t) => match self.table_point_on_track(t, side, &pose, ws) {
+            Some(t) => match self.table_point_on_track(t, side, &pose, &rail, ws) {
                 Some(Some(cp)) => {
                     pts[0] = cp;
                     curv[0] = HertzInput::point(&cp);
@@ -847,8 +850,8 @@ impl WheelRailContact {
         vr: f64,
         map: &mut MapSink,
     ) -> Option<PatchResult> {
-        let h = match hi.force {
-            Some(f) => hertz::from_curvatures(hi.ca, hi.cb, f, &self.material).ok()?,
+        let h = match hi.region {
+            Some((f, _)) => hertz::from_curvatures(hi.ca, hi.cb, f, &self.material).ok()?,
             None => hertz_at_approach(hi.ca, hi.cb, -cp.gap, &self.material)?,
         };
         let delta = h.approach;
@@ -926,7 +929,7 @@ impl WheelRailContact {
             mz,
             creep,
             delta,
-            potential: hi.potential.unwrap_or(0.4 * h.force * delta),
+            potential: hi.region.map_or(0.4 * h.force * delta, |(_, e)| e),
             pmax: h.p_max,
             a: h.a,
             b: h.b,

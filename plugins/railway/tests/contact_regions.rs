@@ -55,7 +55,7 @@ fn a_hertzian_gap_gives_hertz_force() {
     // S1002 on 60E1 1:40 lowered 0.05 mm below first contact at lateral shifts of ±1–8 mm: the
     // region law's force against Hertz's F(δ) at the contact point's curvatures and approach
     // δ = −gap, where the gap is Hertzian, i.e. its curvature is uniform over the region (the
-    // region's load-weighted B within 2 % of the point's; at 13 of the 20 wheels): 1 % (measured
+    // region's load-weighted B within 2 % of the point's; at 9 of the 20 wheels): 1 % (measured
     // ≤ 0.9 %, mostly < 0.1 %; the remainder is the quadrature, (h/2b)² with h = 0.125 mm, and
     // the rest of the real gap's departure from a quadratic). Where the contact sits near a
     // boundary of the rail's arcs the curvature varies over the region and the two laws differ
@@ -102,6 +102,8 @@ fn a_hertzian_gap_gives_hertz_force() {
             }
         }
     }
+    // the comparison must not pass empty: 9 of the 20 wheels are Hertzian by the criterion
+    assert!(hertzian >= 8, "{hertzian} Hertzian cases");
 }
 
 /// Approach [mm] at which the normal force `f(dz)` of a wheelset lowered by `dz` below first

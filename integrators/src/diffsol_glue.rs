@@ -537,6 +537,7 @@ impl<K: Method> Driver<K> {
             jacobian_evals: b.jacobian_evals + c.jacobian_evals,
             factorizations: b.factorizations + st.number_of_linear_solver_setups as u64,
             newton_iters: b.newton_iters + st.number_of_nonlinear_solver_iterations as u64,
+            substeps: 0,
         };
     }
 

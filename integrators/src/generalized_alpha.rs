@@ -49,6 +49,23 @@ const MAX_NEWTON: usize = 8;
 const KAPPA: f64 = 0.01;
 /// rebuild the iteration matrix after a step that needed more iterations than this
 const SLOW_NEWTON: usize = 4;
+/// a grid step Newton cannot cross is tried in up to 2^MAX_HALVINGS equal sub-steps
+const MAX_HALVINGS: u32 = 6;
+
+/// the state at the start of a grid step, kept while it is crossed in sub-steps
+#[derive(Default)]
+struct StepStart {
+    t: f64,
+    t_old: f64,
+    has_step: bool,
+    y: Vec<f64>,
+    f: Vec<f64>,
+    y_old: Vec<f64>,
+    f_old: Vec<f64>,
+    acc: Vec<f64>,
+    aux: Vec<f64>,
+    zd: Vec<f64>,
+}
 
 enum Newton {
     Converged,
@@ -104,6 +121,7 @@ pub struct GeneralizedAlpha {
     jac_fresh: bool,
     t_j: f64,
     y_j: Vec<f64>,
+    saved: StepStart,
     events: Events,
     stats: Stats,
 }
@@ -158,6 +176,7 @@ impl GeneralizedAlpha {
             jac_fresh: false,
             t_j: 0.0,
             y_j: Vec::new(),
+            saved: StepStart::default(),
             events: Events::default(),
             stats: Stats::default(),
         }
@@ -221,6 +240,16 @@ impl GeneralizedAlpha {
             *v = vec![0.0; lay.n_v];
         }
         self.zd = vec![0.0; lay.n_z];
+        self.saved = StepStart {
+            y: vec![0.0; n],
+            f: vec![0.0; n],
+            y_old: vec![0.0; n],
+            f_old: vec![0.0; n],
+            acc: vec![0.0; lay.n_v],
+            aux: vec![0.0; lay.n_v],
+            zd: vec![0.0; lay.n_z],
+            ..StepStart::default()
+        };
         self.x = vec![0.0; m];
         self.dx = vec![0.0; m];
         self.jac_vals = vec![0.0; pattern.nnz()];
@@ -258,9 +287,6 @@ impl GeneralizedAlpha {
         y: &[f64],
     ) -> Result<(), IntegratorError> {
         let SecondOrderLayout { n_q, n_v, .. } = self.lay;
-        let (h, m) = (self.h, self.m);
-        let c_a = (1.0 - self.af) / (1.0 - self.am);
-        let (beta_p, gamma_p, gamma) = (self.beta * c_a, self.gamma * c_a, self.gamma);
         self.stats.rhs_evals += 1;
         sys.rhs(t, y, &mut self.f0)?;
         if !sys.jacobian(t, y, &mut self.jac_vals)? {
@@ -283,6 +309,16 @@ impl GeneralizedAlpha {
                 self.p[i + j * n_q] = (self.q_plus[i] - self.q_minus[i]) / (2.0 * d);
             }
         }
+        self.factor_matrix(t)
+    }
+
+    /// Assemble and factorise the iteration matrix for the current step `self.h` from the
+    /// jacobian and P last evaluated (no right-hand-side calls: a sub-step reuses them).
+    fn factor_matrix(&mut self, t: f64) -> Result<(), IntegratorError> {
+        let SecondOrderLayout { n_q, n_v, .. } = self.lay;
+        let (h, m) = (self.h, self.m);
+        let c_a = (1.0 - self.af) / (1.0 - self.am);
+        let (beta_p, gamma_p, gamma) = (self.beta * c_a, self.gamma * c_a, self.gamma);
         // S = I − h²β' J_q P − hγ' J_v − hγ J_z on the rows of v̇ and ż
         let pat = self.fd.as_ref().expect("set up").pattern();
         let lu = &mut self.lu;
@@ -422,10 +458,13 @@ impl GeneralizedAlpha {
         Ok((Newton::Failed { nonfinite: false }, MAX_NEWTON))
     }
 
-    /// one fixed step
-    fn step(&mut self, sys: &mut dyn OdeSystem) -> Result<(), IntegratorError> {
-        let SecondOrderLayout { n_q, n_v, .. } = self.lay;
-        let t1 = self.t_base + (self.k + 1) as f64 * self.h;
+    /// Newton on the step from `self.t` to `t1` with the current `self.h`, refreshing the
+    /// iteration matrix once when a stale one fails; `Some(error)` when it fails with a fresh one
+    fn attempt(
+        &mut self,
+        sys: &mut dyn OdeSystem,
+        t1: f64,
+    ) -> Result<Option<IntegratorError>, IntegratorError> {
         loop {
             if !self.lu_valid {
                 self.t_j = self.t;
@@ -440,7 +479,7 @@ impl GeneralizedAlpha {
                     if iters > SLOW_NEWTON {
                         self.lu_valid = false;
                     }
-                    break;
+                    return Ok(None);
                 }
                 Newton::Failed { nonfinite } => {
                     self.stats.rejected += 1;
@@ -448,7 +487,7 @@ impl GeneralizedAlpha {
                         self.lu_valid = false;
                         continue;
                     }
-                    return Err(if nonfinite {
+                    return Ok(Some(if nonfinite {
                         IntegratorError::System(format!(
                             "right-hand side non-finite in the step from t = {} s (h = {:e} s)",
                             self.t, self.h
@@ -457,16 +496,22 @@ impl GeneralizedAlpha {
                         IntegratorError::NoConvergence {
                             t: self.t,
                             why: format!(
-                                "Newton iteration diverged with a fresh jacobian (h = {:e} s)",
-                                self.h
+                                "Newton iteration diverged with a fresh jacobian (h = {:e} s, \
+                                 also in {} equal sub-steps)",
+                                self.h,
+                                1u64 << MAX_HALVINGS
                             ),
                         }
-                    });
+                    }));
                 }
             }
         }
-        // accept: the state of the converged x (the last residual was evaluated one update
-        // earlier; its f serves only the dense output)
+    }
+
+    /// take the converged x as the state at `t1`
+    fn accept(&mut self, sys: &mut dyn OdeSystem, t1: f64) {
+        let SecondOrderLayout { n_q, n_v, .. } = self.lay;
+        // the last residual was evaluated one update earlier; its f serves only the dense output
         self.trial_state(sys);
         std::mem::swap(&mut self.y_old, &mut self.y);
         std::mem::swap(&mut self.y, &mut self.y_trial);
@@ -478,11 +523,80 @@ impl GeneralizedAlpha {
         std::mem::swap(&mut self.aux, &mut self.aux_new);
         self.zd.copy_from_slice(&self.x[n_v..]);
         self.t_old = self.t;
-        self.k += 1;
         self.t = t1;
         self.has_step = true;
         self.jac_fresh = false;
         self.stats.steps += 1;
+    }
+
+    /// keep (or bring back) the state at the start of a grid step
+    fn save_step_start(&mut self, back: bool) {
+        let s = &mut self.saved;
+        let pairs: [(&mut Vec<f64>, &mut Vec<f64>); 7] = [
+            (&mut self.y, &mut s.y),
+            (&mut self.f, &mut s.f),
+            (&mut self.y_old, &mut s.y_old),
+            (&mut self.f_old, &mut s.f_old),
+            (&mut self.acc, &mut s.acc),
+            (&mut self.aux, &mut s.aux),
+            (&mut self.zd, &mut s.zd),
+        ];
+        for (live, keep) in pairs {
+            if back {
+                live.copy_from_slice(keep);
+            } else {
+                keep.copy_from_slice(live);
+            }
+        }
+        if back {
+            (self.t, self.t_old, self.has_step) = (s.t, s.t_old, s.has_step);
+        } else {
+            (s.t, s.t_old, s.has_step) = (self.t, self.t_old, self.has_step);
+        }
+    }
+
+    /// One step of the fixed grid t_k = t_base + k h. Where Newton fails even with a fresh
+    /// iteration matrix (a kink of the right-hand side larger than the step can follow, e.g. a
+    /// wheel–rail contact point jumping across the profile), the grid step is crossed in 2, 4, …
+    /// 2^MAX_HALVINGS equal sub-steps, and the next grid step is h again.
+    fn step(&mut self, sys: &mut dyn OdeSystem) -> Result<(), IntegratorError> {
+        let h = self.settings.h_fixed;
+        let t1 = self.t_base + (self.k + 1) as f64 * h;
+        let Some(mut error) = self.attempt(sys, t1)? else {
+            self.accept(sys, t1);
+            self.k += 1;
+            return Ok(());
+        };
+        self.save_step_start(false);
+        let mut crossed = false;
+        for d in 1..=MAX_HALVINGS {
+            let parts = 1u64 << d;
+            self.h = h / parts as f64;
+            self.lu_valid = self.factor_matrix(self.t_j).is_ok();
+            let t0 = self.t;
+            crossed = true;
+            for j in 1..=parts {
+                let tj = if j == parts { t1 } else { t0 + j as f64 * self.h };
+                if let Some(e) = self.attempt(sys, tj)? {
+                    error = e;
+                    crossed = false;
+                    break;
+                }
+                self.accept(sys, tj);
+                self.stats.substeps += 1;
+            }
+            if crossed {
+                break;
+            }
+            self.save_step_start(true);
+        }
+        self.h = h;
+        // back to the grid step with the last jacobian; Newton re-evaluates it if it fails
+        self.lu_valid = self.factor_matrix(self.t_j).is_ok();
+        if !crossed {
+            return Err(error);
+        }
+        self.k += 1;
         Ok(())
     }
 

@@ -15,4 +15,8 @@ pub struct Stats {
     pub factorizations: u64,
     /// Newton iterations
     pub newton_iters: u64,
+    /// steps of a fixed-step method taken as sub-steps of a grid step Newton could not cross
+    /// (included in `steps`)
+    #[serde(default)]
+    pub substeps: u64,
 }

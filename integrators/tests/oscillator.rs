@@ -134,3 +134,75 @@ fn generalized_alpha_dissipation() {
     println!("gα ρ∞=0.5, 2000 steps: relative energy loss {loss:.3e}");
     assert!(loss > 1e-3, "ρ∞ = 0.5 should dissipate, loss {loss:e}");
 }
+
+/// Free motion into a region where a constant force acts, q'' = F·H(q) (H the unit step; a
+/// force that switches with position, as a wheel–rail contact point jumping across the
+/// profile). The start is placed so that the first 1 ms step lands just past q = 0 (by less
+/// than h²β'|F|): its Newton iteration flips between "no force" and "force" for ever, even with
+/// a fresh matrix (the jacobian is zero on both sides). Crossed in sub-steps, the run goes on at
+/// h, and the closed form q = v0 (t − t_s) + F (t − t_s)²/2 after t_s = −q0/v0 holds up to the
+/// crossing sub-step's error: the force acts over part of one sub-step, so the velocity is off
+/// by at most |F| h_sub ≤ |F| h/2 and the position at time T by at most |F| (h/2) T.
+struct ForceStep {
+    force: f64,
+}
+
+impl embers_integrators::OdeSystem for ForceStep {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(
+        &mut self,
+        _t: f64,
+        y: &[f64],
+        f: &mut [f64],
+    ) -> Result<(), embers_integrators::IntegratorError> {
+        f[0] = y[1];
+        f[1] = if y[0] > 0.0 { self.force } else { 0.0 };
+        Ok(())
+    }
+    fn jacobian_sparsity(&self) -> embers_integrators::Sparsity {
+        embers_integrators::Sparsity::from_entries(2, [(0, 1), (1, 0)])
+    }
+    fn second_order(&self) -> Option<embers_integrators::SecondOrderLayout> {
+        Some(embers_integrators::SecondOrderLayout {
+            n_q: 1,
+            n_v: 1,
+            n_z: 0,
+        })
+    }
+}
+
+#[test]
+fn generalized_alpha_crosses_a_force_step_in_sub_steps() {
+    let (h, v0, force): (f64, f64, f64) = (1e-3, 1.0, -10.0); // s, m/s, m/s²
+    // ρ∞ = 1: β' = β = 1/4; the landing point ε past the step lies inside the flip window
+    let window = h * h * 0.25 * force.abs(); // m
+    let q0 = -h * v0 + 0.4 * window; // m
+    let s = Settings {
+        h_fixed: h,
+        rho_inf: 1.0,
+        rtol: 1e-10,
+        atol: 1e-12,
+        ..Settings::default()
+    };
+    // without sub-steps this start cannot be crossed: Newton flips between the two sides
+    let mut sys = ForceStep { force };
+    let mut integ = GeneralizedAlpha::new(s);
+    integ.init(&mut sys, 0.0, &[q0, v0]).unwrap();
+    let t_end = 0.1; // s
+    let ys = run(&mut integ, &mut sys, &[t_end]);
+    let st = integ.stats().clone();
+    let ts = -q0 / v0;
+    let tau = t_end - ts;
+    let exact = v0 * tau + 0.5 * force * tau * tau;
+    let err = (ys[0][0] - exact).abs();
+    let bound = force.abs() * 0.5 * h * t_end;
+    println!(
+        "force step: q({t_end}) = {:.6e} m, closed form {exact:.6e} m, error {err:.2e} m \
+         (bound {bound:.1e}); {} steps, {} sub-steps, {} rejected",
+        ys[0][0], st.steps, st.substeps, st.rejected
+    );
+    assert!(st.rejected >= 1 && st.substeps > 0, "the crossing should need sub-steps");
+    assert!(err < bound, "error {err:e} m above {bound:e} m");
+}

@@ -7,6 +7,7 @@
 //! (as Drake's `ForceElement` forwards its public non-virtual calls).
 
 pub mod characteristic;
+pub mod differences;
 pub mod friction;
 pub mod gravity;
 pub mod prescribed;

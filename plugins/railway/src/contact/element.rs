@@ -56,8 +56,9 @@ use crate::profile::{rail_by_name, wheel_by_name};
 use crate::track::irregularity::IrregularitySpec;
 use crate::track::RailOffsets;
 use embers_framework::force::{
-    Energy, ForceElement, ForceInput, ForceOutput, MarkerId, MarkerState,
+    Energy, ForceElement, ForceInput, ForceOutput, MarkerId, MarkerState, ForceJacobian,
 };
+use embers_framework::force::differences::jacobian_by_differences;
 use embers_framework::math::{Matrix3, Vector3};
 use embers_framework::model::registry::{Builder, ForceBuilder, Kind, ParamDoc, TypeInfo};
 use embers_framework::model::BuildContext;
@@ -1167,6 +1168,16 @@ impl ForceElement for WheelRailContact {
     }
     fn compute(&self, inp: &ForceInput, out: &mut ForceOutput) -> Energy {
         self.compute_all(inp, out).0
+    }
+
+    /// the contact is the expensive element: differenced on its own (2 × 12 + 1 evaluations)
+    /// instead of once per colour of the system's coloured differences
+    fn has_jacobian(&self) -> bool {
+        true
+    }
+    fn jacobian(&self, inp: &ForceInput, out: &mut ForceJacobian) {
+        let n_channels = self.side_channels() * self.sides.range().len();
+        jacobian_by_differences(self, inp, n_channels, out);
     }
 
     fn compute_checked(&self, inp: &ForceInput, out: &mut ForceOutput) -> Result<Energy, String> {

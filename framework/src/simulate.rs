@@ -334,8 +334,12 @@ fn integrate(
             }
         }
         *evaluations = sys.evaluations;
-        // evaluate at the sample so that forces and energies belong to this state
-        if let Err(e) = sys.rhs(t_out, &y, &mut dydt) {
+        // evaluate at the sample so that forces, energies and every channel (maps included)
+        // belong to this state; the integrator's own evaluations skip what only channels need
+        sys.data.record = true;
+        let sampled = sys.rhs(t_out, &y, &mut dydt);
+        sys.data.record = false;
+        if let Err(e) = sampled {
             return Err(fail(t_out, integ.as_ref(), e.to_string()));
         }
         channels.sample(model, &sys.data, &y, &mut values);

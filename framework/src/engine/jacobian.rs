@@ -93,6 +93,7 @@ fn add_analytic(sys: &mut MultibodySystem, analytic: &[usize], y: &[f64], values
             t: data.t,
             markers: &data.force_markers[fi],
             z: &[],
+            record: false,
         };
         f.element.jacobian(
             &input,

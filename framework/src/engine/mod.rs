@@ -66,6 +66,9 @@ pub struct FlexData {
 /// The mutable simulation data.
 pub struct Data {
     pub t: f64,
+    /// the next evaluation's channels are recorded (`ForceInput::record`); the run loop clears
+    /// it while the integrator steps and sets it for each output sample
+    pub record: bool,
     pub frames: Vec<FrameMotion>,
     pub bodies: Vec<BodyKinematics>,
     pub markers: Vec<MarkerState>,
@@ -119,6 +122,7 @@ impl Data {
             })
             .collect();
         Data {
+            record: true,
             t: f64::NAN,
             frames: vec![FrameMotion::identity(); model.frames.len()],
             bodies,

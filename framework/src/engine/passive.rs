@@ -15,6 +15,7 @@ use rayon::prelude::*;
 fn evaluate_one(
     f: &ForceEntry,
     t: f64,
+    record: bool,
     markers: &[MarkerState],
     z: &[f64],
     slots: &mut Vec<MarkerState>,
@@ -30,6 +31,7 @@ fn evaluate_one(
         t,
         markers: slots,
         z: &z[f.z_off..f.z_off + nz],
+        record,
     };
     let mut out = ForceOutput {
         wrenches,
@@ -56,7 +58,7 @@ pub fn forces(
     for fd in data.flex.iter_mut().flatten() {
         fd.applied.iter_mut().for_each(|x| *x = 0.0);
     }
-    let t = data.t;
+    let (t, record) = (data.t, data.record);
     let markers = &data.markers;
     let analytic = |f: &ForceEntry| model.force_is_analytic(f);
     let skip = |f: &ForceEntry| skip_analytic && analytic(f);
@@ -75,7 +77,7 @@ pub fn forces(
             *en = Energy::default();
             return Ok(());
         }
-        *en = evaluate_one(f, t, markers, z, slots, wr, ch, zd)?;
+        *en = evaluate_one(f, t, record, markers, z, slots, wr, ch, zd)?;
         Ok(())
     };
     match pool {

@@ -38,6 +38,7 @@ pub fn jacobian_by_differences(
                 t: input.t,
                 markers,
                 z: input.z,
+                record: false,
             },
             &mut ForceOutput {
                 wrenches: w,
@@ -117,6 +118,7 @@ mod tests {
             t: 0.0,
             markers: &markers,
             z: &[],
+            record: true,
         };
         let mut exact = vec![[[0.0; 12]; 6]; 4];
         let mut fd = vec![[[0.0; 12]; 6]; 4];

@@ -58,11 +58,15 @@ pub struct Energy {
 }
 
 /// What an element sees: time (s), its markers' kinematics (in the order of
-/// [`ForceElement::markers`]) and its internal states.
+/// [`ForceElement::markers`]), its internal states, and whether its channels are recorded.
 pub struct ForceInput<'a> {
     pub t: f64,
     pub markers: &'a [MarkerState],
     pub z: &'a [f64],
+    /// true when the channels are recorded (an output sample); false in the integrator's
+    /// own evaluations, where an element may leave out channels that cost (contact maps).
+    /// Forces, state rates and energies must not depend on it.
+    pub record: bool,
 }
 
 /// What an element writes: one wrench per marker, the rates of its internal states and

@@ -84,6 +84,7 @@ fn try_run(el: &WheelRailContact, ws: MarkerState, t: f64, name: &str) -> Result
         t,
         markers: &markers,
         z: &[],
+        record: true,
     };
     let mut out = ForceOutput {
         wrenches: &mut wrenches,
@@ -494,6 +495,7 @@ fn an_evaluation_allocates_nothing() {
             t: 0.0,
             markers: &markers,
             z: &[],
+            record: true,
         };
         let mut z: [f64; 0] = [];
         let mut out = ForceOutput {

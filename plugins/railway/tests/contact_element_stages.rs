@@ -65,6 +65,10 @@ impl Eval {
 }
 
 fn run(el: &WheelRailContact, ws: MarkerState) -> Eval {
+    run_recording(el, ws, true)
+}
+
+fn run_recording(el: &WheelRailContact, ws: MarkerState, record: bool) -> Eval {
     let markers = [ws, MarkerState::default()];
     let mut wrenches = [Wrench::default(); 2];
     let names = el.channel_names();
@@ -74,6 +78,7 @@ fn run(el: &WheelRailContact, ws: MarkerState) -> Eval {
         t: 0.0,
         markers: &markers,
         z: &[],
+        record,
     };
     let mut out = ForceOutput {
         wrenches: &mut wrenches,
@@ -619,6 +624,37 @@ fn map_channels_carry_the_pressure_and_the_frictional_power() {
     assert!(rel(pm, e.ch("left.pmax")) < 1e-9);
 }
 
+/// Outside an output sample (`record: false`, the integrator's own evaluations) the map
+/// channels are left at zero and everything else — wrenches, dissipation, the other channels —
+/// is bit for bit what a recorded evaluation gives (forces must not depend on recording).
+#[test]
+fn maps_are_left_out_only_where_nothing_is_recorded() {
+    let geo = geometry();
+    let wc = touching(&geo, 3e-3);
+    let ws = state(3e-3, wc.pose.z - 6e-5, wc.pose.roll, 1e-3, 10.0, 1.002, 0.01);
+    let el = element(Settings {
+        map: Some(MapOptions::default()),
+        ..Settings::default()
+    });
+    let rec = run_recording(&el, ws.clone(), true);
+    let not = run_recording(&el, ws, false);
+    for k in 0..2 {
+        assert_eq!(rec.wrenches[k].force, not.wrenches[k].force);
+        assert_eq!(rec.wrenches[k].torque, not.wrenches[k].torque);
+    }
+    assert_eq!(rec.dissipated, not.dissipated);
+    let mut mapped = 0;
+    for (i, n) in rec.names.iter().enumerate() {
+        if n.contains(".map_") {
+            assert_eq!(not.channels[i], 0.0, "{n}");
+            mapped += (rec.channels[i] != 0.0) as usize;
+        } else {
+            assert_eq!(rec.channels[i], not.channels[i], "{n}");
+        }
+    }
+    assert!(mapped > 10, "{mapped} map bins loaded when recorded");
+}
+
 #[test]
 fn cheap_stages_allocate_nothing() {
     // table + Hertz + FASTSIM with maps and rail offsets, and online + Hertz + FASTSIM with maps:
@@ -654,6 +690,7 @@ fn cheap_stages_allocate_nothing() {
             t: 0.0,
             markers: &markers,
             z: &[],
+            record: true,
         };
         let mut z: [f64; 0] = [];
         let mut out = ForceOutput {
@@ -801,6 +838,7 @@ fn time_per_compute_of_each_stage_combination() {
                 t: 0.0,
                 markers: &markers,
                 z: &[],
+                record: true,
             };
             let mut out = ForceOutput {
                 wrenches: &mut wrenches,

@@ -400,6 +400,7 @@ pub unsafe fn evaluate(
             t,
             markers: &h.inputs,
             z: zs,
+            record: true,
         };
         let mut output = ForceOutput {
             wrenches: &mut h.wrenches,
@@ -451,6 +452,7 @@ pub unsafe fn jacobian(
                 t,
                 markers: &h.inputs,
                 z: &[],
+                record: false,
             },
             &mut ForceJacobian { blocks: &mut b },
         );

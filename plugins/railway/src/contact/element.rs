@@ -896,15 +896,19 @@ impl WheelRailContact {
         }
         let (mut fx, fy, mut mz) = match *law {
             CreepLaw::Fastsim(fs) => {
-                let visit = |q: &FastsimPoint| {
-                    if !map.w.is_empty() {
+                let r = if map.w.is_empty() {
+                    // no visitor: the point loop keeps only the totals
+                    fs.solve_hertz(h.a, h.b, h.force, &c, self.mu, &self.material)
+                } else {
+                    let visit = |q: &FastsimPoint| {
                         let (u0, u1) = (u_of(q.y - 0.5 * q.dy), u_of(q.y + 0.5 * q.dy));
                         // energy per unit area left on the rail as it passes the strip:
                         // ∫ (−p·s) V dx / V
                         map.energy(u0.min(u1), u0.max(u1), q.power_per_speed() * q.dx);
-                    }
+                    };
+                    fs.solve_hertz_field(h.a, h.b, h.force, &c, self.mu, &self.material, visit)
                 };
-                match fs.solve_hertz_field(h.a, h.b, h.force, &c, self.mu, &self.material, visit) {
+                match r {
                     Ok(t) => (t.fx, t.fy, t.mz),
                     Err(_) => (0.0, 0.0, 0.0),
                 }
@@ -1215,8 +1219,11 @@ impl WheelRailContact {
             block.iter_mut().for_each(|c| *c = 0.0);
             let (ch, maps) = block.split_at_mut(CHANNELS.len());
             let (mp, mw) = maps.split_at_mut(np);
+            // the maps only where the channels are recorded: their per-point binning would be
+            // a fifth of the integrator's evaluations (the channels stay zero in those)
+            let (mp, mw): (&mut [f64], &mut [f64]) = if inp.record { (mp, mw) } else { (&mut [], &mut []) };
             let mut sink = MapSink {
-                opt: self.map,
+                opt: if inp.record { self.map } else { None },
                 p: mp,
                 w: mw,
             };

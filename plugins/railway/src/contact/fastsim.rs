@@ -202,77 +202,116 @@ impl Fastsim {
                 "FASTSIM needs a > 0, b > 0, Fn > 0 (a={a}, b={b}, Fn={fn_})"
             )));
         }
-        let (l1, l2, l3) = self.flexibilities(a, b, mat)?;
-        let (cx, cy, cphi) = (creep.xi / l1, creep.eta / l2, creep.phi / l3);
-        let dyy = 2.0 * b / self.ny as f64;
+        let flex = self.flexibilities(a, b, mat)?;
         let mut t = ContactTotals {
             fn_,
             ..Default::default()
         };
-        // the traction bound μ·p(x, y) of `bound_pressure`, hoisted out of the point loop
-        // (this loop is most of a table-geometry coach's right-hand side)
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU supports the enabled feature (checked above)
+                (t.fx, t.fy, t.mz) =
+                    unsafe { self.march_avx2(a, b, fn_, creep, mu, flex, &mut visit) };
+            } else {
+                (t.fx, t.fy, t.mz) = self.march(a, b, fn_, creep, mu, flex, &mut visit);
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            (t.fx, t.fy, t.mz) = self.march(a, b, fn_, creep, mu, flex, &mut visit);
+        }
         let p0 = bound_pressure(self.bound, fn_, a, b, 0.0, 0.0);
-        let peak = mu * p0;
-        let inv_a2 = 1.0 / (a * a);
-        // strips are independent: march `LANES` of them side by side, so that the latency of
-        // one strip's chain (traction → bound → saturation, with a root and a division where
-        // it slips) overlaps the others'
+        t.area = std::f64::consts::PI * a * b;
+        t.p_max = p0;
+        t.friction_power_per_speed = -(t.fx * creep.xi + t.fy * creep.eta + t.mz * creep.phi);
+        Ok(t)
+    }
+
+    /// [`Self::march`] compiled for AVX2 (the four lanes in one register)
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn march_avx2(
+        &self,
+        a: f64,
+        b: f64,
+        fn_: f64,
+        creep: &Creepage,
+        mu: f64,
+        flex: (f64, f64, f64),
+        visit: &mut impl FnMut(&FastsimPoint),
+    ) -> (f64, f64, f64) {
+        self.march(a, b, fn_, creep, mu, flex, visit)
+    }
+
+    /// The strip march of [`Self::solve_hertz_field`]: (Fx, Fy, Mz) [N, N, N·m].
+    ///
+    /// Strips are independent: `LANES` of them march side by side, branch-free (the slip
+    /// correction is computed in every lane and selected), so that the compiler keeps the lanes
+    /// in one vector register and one strip's latency chain (traction → bound → saturation, with
+    /// a root and a division) overlaps the others'. This loop is most of a table-geometry
+    /// coach's right-hand side.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn march(
+        &self,
+        a: f64,
+        b: f64,
+        fn_: f64,
+        creep: &Creepage,
+        mu: f64,
+        (l1, l2, l3): (f64, f64, f64),
+        visit: &mut impl FnMut(&FastsimPoint),
+    ) -> (f64, f64, f64) {
         const LANES: usize = 4;
+        let (cx, cy, cphi) = (creep.xi / l1, creep.eta / l2, creep.phi / l3);
+        let dyy = 2.0 * b / self.ny as f64;
+        // the traction bound μ·p(x, y) of `bound_pressure`, hoisted out of the point loop
+        let peak = mu * bound_pressure(self.bound, fn_, a, b, 0.0, 0.0);
+        let elliptic = self.bound == TractionBound::Elliptic;
+        let inv_a2 = 1.0 / (a * a);
+        let (mut fx, mut fy, mut mz) = ([0.0f64; LANES], [0.0f64; LANES], [0.0f64; LANES]);
         let mut j0 = 0;
         while j0 < self.ny {
+            // lanes past the last strip stay at zero width: no traction, no contribution
             let mut y = [0.0; LANES];
             let mut qy2 = [0.0; LANES];
             let mut ay = [0.0; LANES];
             let mut dx = [0.0; LANES];
-            let mut active = [false; LANES];
-            for l in 0..LANES {
-                let j = j0 + l;
-                if j < self.ny {
-                    y[l] = -b + (j as f64 + 0.5) * dyy;
-                    qy2[l] = 1.0 - (y[l] / b).powi(2);
-                    ay[l] = a * qy2[l].max(0.0).sqrt();
-                    active[l] = ay[l] > 0.0;
-                    dx[l] = 2.0 * ay[l] / self.nx as f64;
-                }
+            let lanes = LANES.min(self.ny - j0);
+            for l in 0..lanes {
+                y[l] = -b + ((j0 + l) as f64 + 0.5) * dyy;
+                qy2[l] = 1.0 - (y[l] / b).powi(2);
+                ay[l] = a * qy2[l].max(0.0).sqrt();
+                dx[l] = 2.0 * ay[l] / self.nx as f64;
             }
             let mut px = [0.0f64; LANES];
             let mut py = [0.0f64; LANES];
             let mut xprev = ay;
             for k in 0..self.nx {
+                let mut pt = [FastsimPoint::default(); LANES];
                 for l in 0..LANES {
-                    if !active[l] {
-                        continue;
-                    }
                     let x = ay[l] - (k as f64 + 0.5) * dx[l];
                     let step = xprev[l] - x;
                     let xm = 0.5 * (xprev[l] + x);
-                    px[l] -= step * (cx - cphi * y[l]);
-                    py[l] -= step * (cy + cphi * xm);
-                    let q = qy2[l] - x * x * inv_a2;
-                    let g = if q <= 0.0 {
-                        0.0
-                    } else {
-                        match self.bound {
-                            TractionBound::Parabolic => peak * q,
-                            TractionBound::Elliptic => peak * q.sqrt(),
-                        }
-                    };
-                    let (qx, qy) = (px[l], py[l]);
-                    // compare squares: the root only where the traction saturates
+                    let qx = px[l] - step * (cx - cphi * y[l]);
+                    let qy = py[l] - step * (cy + cphi * xm);
+                    let q = (qy2[l] - x * x * inv_a2).max(0.0);
+                    let g = peak * if elliptic { q.sqrt() } else { q };
+                    // saturate to the bound where the traction exceeds it (slip)
                     let m2 = qx * qx + qy * qy;
                     let slip = m2 > g * g;
-                    if slip {
-                        let f = g / m2.sqrt();
-                        px[l] *= f;
-                        py[l] *= f;
-                    }
+                    let f = if slip { g / m2.sqrt() } else { 1.0 };
+                    px[l] = qx * f;
+                    py[l] = qy * f;
                     let da = dx[l] * dyy;
-                    t.fx += px[l] * da;
-                    t.fy += py[l] * da;
-                    t.mz += (x * py[l] - y[l] * px[l]) * da;
+                    fx[l] += px[l] * da;
+                    fy[l] += py[l] * da;
+                    mz[l] += (x * py[l] - y[l] * px[l]) * da;
                     // slip per unit speed of the simplified theory, s = w + L·(p − p_upstream)/step:
                     // zero in adhesion (p = q), L·(p − q)/step in slip
-                    visit(&FastsimPoint {
+                    pt[l] = FastsimPoint {
                         x,
                         y: y[l],
                         dx: dx[l],
@@ -283,16 +322,17 @@ impl Fastsim {
                         sx: l1 * (px[l] - qx) / step,
                         sy: l2 * (py[l] - qy) / step,
                         slip,
-                    });
+                    };
                     xprev[l] = x;
+                }
+                for p in &pt[..lanes] {
+                    visit(p);
                 }
             }
             j0 += LANES;
         }
-        t.area = std::f64::consts::PI * a * b;
-        t.p_max = p0;
-        t.friction_power_per_speed = -(t.fx * creep.xi + t.fy * creep.eta + t.mz * creep.phi);
-        Ok(t)
+        let sum = |v: [f64; LANES]| (v[0] + v[1]) + (v[2] + v[3]);
+        (sum(fx), sum(fy), sum(mz))
     }
 
     /// FASTSIM on the element centres of `grid` with pressure `pn` [Pa] (the traction bound is

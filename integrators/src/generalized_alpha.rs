@@ -44,11 +44,13 @@ use crate::{
 };
 
 const HISTORY_VERSION: f64 = 1.0;
-const MAX_NEWTON: usize = 8;
+const MAX_NEWTON: usize = 10;
 /// Newton stops when the estimated error is this fraction of the tolerance
 const KAPPA: f64 = 0.01;
-/// rebuild the iteration matrix after a step that needed more iterations than this
-const SLOW_NEWTON: usize = 4;
+/// rebuild the iteration matrix after a step that needed more iterations than this: a jacobian
+/// costs tens of right-hand sides, so a slower modified Newton is cheaper than a fresh matrix
+/// (2 km coach run at 1 ms: 209 jacobians and 5.8 s with 6/10, 1 761 and 7.7 s with 4/8)
+const SLOW_NEWTON: usize = 6;
 /// a grid step Newton cannot cross is tried in up to 2^MAX_HALVINGS equal sub-steps
 const MAX_HALVINGS: u32 = 6;
 

@@ -655,6 +655,38 @@ fn maps_are_left_out_only_where_nothing_is_recorded() {
     assert!(mapped > 10, "{mapped} map bins loaded when recorded");
 }
 
+/// The solver tolerances of the detailed stage (`bem: {normal_tolerance, tangential_tolerance}`):
+/// at 1e-6 / 1e-5 — what a time integration whose Newton stops near 1e-3 needs — the wheel's
+/// forces stay within 1e-4 of the defaults (1e-8 / 1e-7), in partial slip (spin 1.0003·V/r0,
+/// half saturation, the case where the sweeps converge slowest).
+#[test]
+fn detailed_stage_tolerances_for_time_integration() {
+    let geo = geometry();
+    let wc = touching(&geo, 3e-3);
+    let ws = state(3e-3, wc.pose.z - 6e-5, wc.pose.roll, 1e-3, 20.0, 1.0003, 0.01);
+    let tight = run(&element(detailed_settings(1e-3)), ws.clone());
+    let loose = run(
+        &element(Settings {
+            normal: NormalStage::Bem(BemOptions {
+                normal_tolerance: 1e-6,
+                tangential_tolerance: 1e-5,
+                ..Default::default()
+            }),
+            law: CreepLaw::Exact,
+            ..Settings::default()
+        }),
+        ws,
+    );
+    for s in ["left", "right"] {
+        let scale = tight.ch(&format!("{s}.fn"));
+        for c in ["fn", "fx", "fy"] {
+            let (a, b) = (tight.ch(&format!("{s}.{c}")), loose.ch(&format!("{s}.{c}")));
+            println!("{s}.{c}: {a:.3} N (1e-8/1e-7) against {b:.3} N (1e-6/1e-5)");
+            assert!((a - b).abs() < 1e-4 * scale, "{s}.{c}: {a} against {b}");
+        }
+    }
+}
+
 #[test]
 fn cheap_stages_allocate_nothing() {
     // table + Hertz + FASTSIM with maps and rail offsets, and online + Hertz + FASTSIM with maps:
@@ -731,6 +763,8 @@ fn stage_combinations_are_checked() {
             panic!("`{ok}` refused: {e}");
         }
     }
+    let e = err("normal: bem, tangential: exact, bem: {tangential_tolerance: 0.0}");
+    assert!(e.contains("tangential_tolerance"), "{e}");
     let e = err("geometry: table, normal: bem, tangential: exact");
     assert!(e.contains("geometry") && e.contains("online"), "{e}");
     let e = err("normal: bem, tangential: polach");

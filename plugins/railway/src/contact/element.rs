@@ -102,6 +102,12 @@ fn default_headroom() -> f64 {
 fn default_half_width() -> f64 {
     0.03
 }
+fn default_normal_tolerance() -> f64 {
+    1e-8
+}
+fn default_tangential_tolerance() -> f64 {
+    1e-7
+}
 
 /// Discretisation of the boundary-element normal stage (parameter `bem:`).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Deserialize)]
@@ -119,6 +125,13 @@ pub struct BemOptions {
     /// largest lateral half-width of a patch [m]
     #[serde(default = "default_half_width")]
     pub max_half_width: f64,
+    /// relative tolerance of the normal solver (pressure update) [-]
+    #[serde(default = "default_normal_tolerance")]
+    pub normal_tolerance: f64,
+    /// relative tolerance of the exact tangential sweeps (max |Δp| / max |p|) [-]; a time
+    /// integration whose Newton stops at 1e-3 needs no more than 1e-5 (docs/contact.md)
+    #[serde(default = "default_tangential_tolerance")]
+    pub tangential_tolerance: f64,
 }
 
 impl Default for BemOptions {
@@ -128,6 +141,8 @@ impl Default for BemOptions {
             ds: default_bem_step(),
             headroom: default_headroom(),
             max_half_width: default_half_width(),
+            normal_tolerance: default_normal_tolerance(),
+            tangential_tolerance: default_tangential_tolerance(),
         }
     }
 }
@@ -447,6 +462,8 @@ pub struct WheelRailContact {
     /// contact-map channels
     pub map: Option<MapOptions>,
     work: Mutex<Work>,
+    /// the element the jacobian is differenced on (detailed stages: their cheap counterpart)
+    jacobian_stages: Option<Box<WheelRailContact>>,
 }
 
 /// Largest deviation of the wheelset height from the table's rigid constraint [m] for which
@@ -965,6 +982,8 @@ impl WheelRailContact {
         vr: f64,
         map: &mut MapSink,
     ) -> Result<PatchResult, ContactError> {
+        w.normal.tolerance = o.normal_tolerance;
+        w.exact.tolerance = o.tangential_tolerance;
         let delta = -cp.gap;
         let lift = -cp.gap_vertical;
         let back = v < 0.0;
@@ -1175,13 +1194,18 @@ impl ForceElement for WheelRailContact {
     }
 
     /// the contact is the expensive element: differenced on its own (2 × 12 + 1 evaluations)
-    /// instead of once per colour of the system's coloured differences
+    /// instead of once per colour of the system's coloured differences, the detailed stages
+    /// through their cheap counterpart
     fn has_jacobian(&self) -> bool {
         true
     }
     fn jacobian(&self, inp: &ForceInput, out: &mut ForceJacobian) {
-        let n_channels = self.side_channels() * self.sides.range().len();
-        jacobian_by_differences(self, inp, n_channels, out);
+        let el = match (&self.jacobian_stages, &self.wheel_nodes) {
+            (Some(cheap), None) => cheap.as_ref(),
+            _ => self,
+        };
+        let n_channels = el.side_channels() * el.sides.range().len();
+        jacobian_by_differences(el, inp, n_channels, out);
     }
 
     fn compute_checked(&self, inp: &ForceInput, out: &mut ForceOutput) -> Result<Energy, String> {
@@ -1571,6 +1595,13 @@ impl WheelRailContact {
                     "bem: dx, ds, max_half_width must be positive and headroom ≥ 1 (got {o:?})"
                 ));
             }
+            let tol_ok = |x: f64| x > 0.0 && x < 0.1;
+            if !(tol_ok(o.normal_tolerance) && tol_ok(o.tangential_tolerance)) {
+                return Err(format!(
+                    "bem: normal_tolerance and tangential_tolerance must lie in (0, 0.1) (got {} and {})",
+                    o.normal_tolerance, o.tangential_tolerance
+                ));
+            }
             if o.max_half_width / o.ds > 2000.0 {
                 return Err(format!("bem: ds = {} m is too small", o.ds));
             }
@@ -1651,7 +1682,31 @@ impl WheelRailContact {
             map: s.map,
             work: Mutex::new(Work::default()),
             wheel_nodes: None,
+            jacobian_stages: Self::jacobian_stages(s, markers)?,
         })
+    }
+
+    /// The cheap counterpart (region Hertz + FASTSIM 20 × 20, same geometry and rails) of an
+    /// element with detailed stages, or `None`: the iteration matrix only needs derivatives
+    /// close to the true ones, and the detailed stages cost ≈ 10 ms per evaluation, 25 of them
+    /// per jacobian — and their grid moves with the contact point, which makes differences of
+    /// 1e-7 m rough.
+    fn jacobian_stages(s: &Settings, markers: [MarkerId; 2]) -> Result<Option<Box<Self>>, String> {
+        if !matches!(s.normal, NormalStage::Bem(_)) && !matches!(s.law, CreepLaw::Exact) {
+            return Ok(None);
+        }
+        let cheap = Settings {
+            normal: NormalStage::Hertz,
+            law: CreepLaw::Fastsim(Fastsim {
+                nx: 20,
+                ny: 20,
+                ..Fastsim::default()
+            }),
+            table: None,
+            map: None,
+            ..s.clone()
+        };
+        Ok(Some(Box::new(Self::new(&cheap, markers)?)))
     }
 }
 
@@ -1836,7 +1891,7 @@ inventory::submit! {
             ParamDoc { name: "geometry", unit: "", doc: "geometry stage: online (contact search per evaluation, two-point contact) | table (rigid-constraint table built at start, primary contact only; normal approach from the deviation of z and roll from the rigid constraint)", default: Some("online") },
             ParamDoc { name: "table", unit: "m, rad", doc: "geometry: table only: {y_max [m], dy [m], yaw: [rad, uniformly spaced; empty = yaw ignored]}", default: Some("{y_max: 0.012, dy: 1.0e-4, yaw: []}") },
             ParamDoc { name: "normal", unit: "", doc: "normal stage: hertz (one equivalent Hertz patch per interpenetration region) | hertz_point (Hertz at each gap minimum) | bem (boundary elements at the prescribed approach; needs tangential: exact, geometry: online)", default: Some("hertz") },
-            ParamDoc { name: "bem", unit: "m", doc: "normal: bem only: {dx, ds: element sizes [m], headroom: grid covers the interpenetration at headroom × approach, max_half_width [m]}", default: Some("{dx: 1.0e-3, ds: 1.0e-3, headroom: 1.6, max_half_width: 0.03}") },
+            ParamDoc { name: "bem", unit: "m", doc: "normal: bem only: {dx, ds: element sizes [m], headroom: grid covers the interpenetration at headroom × approach, max_half_width [m], normal_tolerance, tangential_tolerance: relative solver tolerances [-] (1e-6 and 1e-5 are enough for a time integration)}", default: Some("{dx: 1.0e-3, ds: 1.0e-3, headroom: 1.6, max_half_width: 0.03, normal_tolerance: 1.0e-8, tangential_tolerance: 1.0e-7}") },
             ParamDoc { name: "tangential", unit: "", doc: "creep law: fastsim | polach | kalker_linear (with normal: hertz) | exact (Kalker's exact steady rolling on the BEM field, with normal: bem)", default: Some("fastsim") },
             ParamDoc { name: "mu", unit: "", doc: "friction coefficient", default: Some("0.35") },
             ParamDoc { name: "young", unit: "Pa", doc: "Young's modulus of wheel and rail", default: Some("2.1e11") },

@@ -292,6 +292,39 @@ impl MapSink<'_> {
     }
 }
 
+/// The lateral extent of one BEM patch on the gap line `h` [m] (undeformed distance at the
+/// touching pose; the patch's point at index `c`), walking in direction `dir` (±1): the last
+/// index with `h < bound` before the line leaves the bound — or, where the line first leaves this
+/// patch's interpenetration (`h ≥ delta`) and then enters another one (`h < delta`: a second
+/// gap minimum, a patch of its own), the ridge between them. `None` where the bound reaches the
+/// end of the line (no bounded patch).
+fn own_extent(h: &[f64], c: usize, bound: f64, delta: f64, dir: isize) -> Option<usize> {
+    let n = h.len() as isize;
+    let (mut j, mut last) = (c as isize, c);
+    let (mut left, mut ridge) = (false, (c, h[c]));
+    loop {
+        let next = j + dir;
+        if next < 0 || next >= n {
+            return None;
+        }
+        let hn = h[next as usize];
+        if !(hn < bound) {
+            return Some(last);
+        }
+        if hn >= delta {
+            left = true;
+        }
+        if hn > ridge.1 {
+            ridge = (next as usize, hn);
+        }
+        if left && hn < delta {
+            return Some(ridge.0);
+        }
+        j = next;
+        last = next as usize;
+    }
+}
+
 /// Which wheels are in contact.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -1001,19 +1034,21 @@ impl WheelRailContact {
         self.geometry
             .gap_grid(side, &touch, rail, &cpt, 1, nl, o.dx, o.ds, &mut w.line);
         let c = nl / 2;
-        let inside = |j: usize| w.line.h[j] < bound;
-        let (mut jlo, mut jhi) = (c, c);
-        while jlo > 0 && inside(jlo - 1) {
-            jlo -= 1;
-        }
-        while jhi + 1 < nl && inside(jhi + 1) {
-            jhi += 1;
-        }
-        if jlo == 0 || jhi == nl - 1 {
-            return Err(ContactError::InvalidInput(
-                "no bounded contact patch within max_half_width".into(),
-            ));
-        }
+        let (jlo, jhi) = match (
+            own_extent(&w.line.h, c, bound, delta, -1),
+            own_extent(&w.line.h, c, bound, delta, 1),
+        ) {
+            (Some(lo), Some(hi)) => (lo, hi),
+            _ => {
+                return Err(ContactError::InvalidInput(
+                    "no bounded contact patch within max_half_width".into(),
+                ))
+            }
+        };
+        // rows of the grid (centred on the point like the line) outside this patch's own
+        // extent are left out: a symmetric grid would otherwise reach into a neighbouring
+        // patch's region, and both patches would carry it
+        let (o_lo, o_hi) = (jlo as isize - c as isize, jhi as isize - c as isize);
         let half_s = (c - jlo).max(jhi - c) + 2;
         let half_x = ((bound / ca).sqrt() / o.dx).ceil() as usize + 2;
         let need = (2 * half_x, 2 * half_s + 1);
@@ -1032,11 +1067,12 @@ impl WheelRailContact {
             let mut gap = Vec::with_capacity(nx * ns);
             for jj in 0..ns {
                 let j = ns - 1 - jj;
+                let own = (o_lo..=o_hi).contains(&(j as isize - (ns / 2) as isize));
                 for i in 0..nx {
                     // running backwards: the mirror image x → −x (the grid is symmetric in x)
                     let ii = if back { nx - 1 - i } else { i };
                     let h = w.g.h[j * nx + ii];
-                    gap.push(if h.is_finite() { h } else { 1.0 });
+                    gap.push(if h.is_finite() && own { h } else { 1.0 });
                 }
             }
             let y_first = -(w.g.s0 + (ns - 1) as f64 * o.ds);
@@ -1903,5 +1939,43 @@ inventory::submit! {
             ParamDoc { name: "map", unit: "m", doc: "contact-map channels <side>.map_p.<i> [Pa] (max pressure over the rolling direction) and <side>.map_wfa.<i> [J/m^2] (friction energy per unit rail area per passage; fastsim and exact only) in bins centred at u_min + i (u_max - u_min)/(bins - 1) of the rail profile coordinate u", default: Some("none; {bins: 71, u_min: -0.035, u_max: 0.035} when given") },
         ],
         builder: Builder::Force(build as ForceBuilder),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::own_extent;
+
+    /// A gap line with two interpenetration regions (two gap minima, as S1002 on 60E1 1:40 in
+    /// two-point contact): the patch at the first minimum ends at the ridge between them, not
+    /// at the far edge of the second region — otherwise both patches' grids carry the second
+    /// region (the wheel load doubled at the coach's first flange-root contact, t = 1.52 s).
+    #[test]
+    fn a_patch_ends_at_the_ridge_before_a_neighbouring_region() {
+        let (delta, bound) = (1.0e-4, 1.6e-4); // m: approach, headroom × approach
+        // h = k (j − j_i)² (+ 20 µm) about minima at j = 50 and 70: the ridge at j = 60 is
+        // 130 µm high, above the approach and below the bound, so the two regions are apart
+        // at the approach and joined at the bound
+        let k = 1.3e-6; // m per index²
+        let line: Vec<f64> = (0..121)
+            .map(|j| {
+                let j = j as f64;
+                (k * (j - 50.0).powi(2)).min(k * (j - 70.0).powi(2) + 2.0e-5)
+            })
+            .collect();
+        // the first minimum's own region towards the second ends at the ridge (j = 60)
+        let hi = own_extent(&line, 50, bound, delta, 1).unwrap();
+        assert_eq!(hi, 60, "ends at {hi}");
+        // away from the second region: the last point below the bound
+        let lo = own_extent(&line, 50, bound, delta, -1).unwrap();
+        assert!(line[lo] < bound && line[lo - 1] >= bound, "lo {lo}");
+        // seen from the second minimum, its own region ends at the same ridge
+        assert_eq!(own_extent(&line, 70, bound, delta, -1).unwrap(), 60);
+        // one region: the extent is where the line leaves the bound
+        let single: Vec<f64> = (0..121).map(|j| k * (j as f64 - 60.0).powi(2)).collect();
+        let hi = own_extent(&single, 60, bound, delta, 1).unwrap();
+        assert!(single[hi] < bound && single[hi + 1] >= bound);
+        // a bound that reaches the end of the line: no bounded patch
+        assert!(own_extent(&vec![0.0; 21], 10, bound, delta, 1).is_none());
     }
 }

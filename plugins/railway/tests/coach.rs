@@ -151,3 +151,101 @@ fn centred_coach_on_ideal_track_stays_centred() {
     }
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// the fixed-step and the detailed runs below: `length` (m) of irregular track at 200 km/h with
+/// `extra` overrides, on `threads` threads; the recording of wheelset 1's lateral displacement (m)
+fn run_on_track(tag: &str, length: f64, extra: &[String], threads: usize) -> (Vec<f64>, f64) {
+    let length = format!("parameters.length={length}");
+    let mut set: Vec<&str> = vec!["parameters.irregularity_scale=1", &length];
+    set.extend(extra.iter().map(|s| s.as_str()));
+    let m = coach(&set);
+    let dir = std::env::temp_dir().join(format!("embers_coach_2km_{tag}_{}", std::process::id()));
+    let opts = embers_framework::simulate::RunOptions {
+        out_dir: dir.clone(),
+        threads,
+        ..Default::default()
+    };
+    let (summary, rec) = embers_framework::simulate::run(&m, &opts).unwrap_or_else(|e| panic!("{tag}: {e}"));
+    let t_end = (m.scenario.t_end - 1e-9).max(0.0);
+    assert!(summary.t_reached >= t_end, "{tag} reached {} s of {t_end} s", summary.t_reached);
+    let k = rec.names.iter().position(|n| n == "ws1.q.ty").unwrap();
+    println!(
+        "{tag}: {:.1} s wall, real-time factor {:.3}, {:?}",
+        summary.wall_time_s, summary.real_time_factor, summary.stats
+    );
+    let _ = std::fs::remove_dir_all(dir);
+    (rec.values[k].clone(), summary.wall_time_s)
+}
+
+/// rms of a and of a − b (same samples)
+fn rms_and_difference(a: &[f64], b: &[f64]) -> (f64, f64) {
+    let n = a.len().min(b.len()) as f64;
+    let rms = (a.iter().map(|x| x * x).sum::<f64>() / n).sqrt();
+    let d = (a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>() / n).sqrt();
+    (rms, d)
+}
+
+fn fixed_step() -> Vec<String> {
+    [
+        "integrator.method=generalized_alpha",
+        "integrator.h_fixed=1.0e-3",
+        "integrator.rho_inf=0.5",
+        "integrator.rtol=0.1",
+        "integrator.atol=1.0e-4",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect()
+}
+
+/// The cheap variant's fixed step against error control (docs/integrators.md): the 2 km of
+/// issue #5 with tables + Hertz + FASTSIM, generalized-α at 1 ms against BDF at rtol 1e-4 (the
+/// models' integrator, which resolves the ≈ 400 Hz contact vibration): wheelset 1's lateral
+/// displacement agrees to 2 % of its rms (measured 0.5 %: the fixed step loses the contact
+/// vibration above ≈ 100 Hz, not the lateral dynamics). ≈ 80 s.
+#[test]
+#[ignore]
+fn coach_2km_fixed_step_agrees_with_error_control() {
+    let table: Vec<String> = (1..=4)
+        .map(|i| format!("forces.contact_ws{i}.geometry=table"))
+        .collect();
+    let (bdf, _) = run_on_track("table_bdf", 2000.0, &table, 1);
+    let mut ga_set = table.clone();
+    ga_set.extend(fixed_step());
+    let (ga, _) = run_on_track("table_galpha", 2000.0, &ga_set, 1);
+    let (rms, d) = rms_and_difference(&bdf, &ga);
+    println!("ws1 lateral: rms {:.3} mm, difference rms {:.4} mm ({:.2} %)", rms * 1e3, d * 1e3, 100.0 * d / rms);
+    assert!(d < 0.02 * rms, "difference {d} m against rms {rms} m");
+}
+
+/// Issue #5's run with the cheap contact (online + region Hertz + FASTSIM, the models' stages)
+/// and with the detailed contact (boundary elements + Kalker's exact theory at all eight
+/// wheels, 1 mm elements, tolerances 1e-6 / 1e-5), both on generalized-α at 1 ms, over the
+/// first 1 000 m: wheelset 1's lateral displacement agrees to 15 % of its rms (measured 8.8 %,
+/// 0.29 of 3.26 mm; the rms values themselves 1.6 % apart). The full 2 km does not complete yet
+/// with the detailed contact: its Newton iteration fails at s ≈ 1 046 m (t = 19.04 s) even in
+/// 64 sub-steps (docs/vehicle.md, "Detailed contact in the coach"). ≈ 14 min on 2 threads.
+#[test]
+#[ignore]
+fn coach_cheap_and_detailed_contact_agree() {
+    let (cheap, _) = run_on_track("online_galpha", 1000.0, &fixed_step(), 2);
+    let mut det = fixed_step();
+    let mut eq = Vec::new();
+    for i in 1..=4 {
+        det.push(format!("forces.contact_ws{i}.normal=bem"));
+        det.push(format!("forces.contact_ws{i}.tangential=exact"));
+        det.push(format!(
+            "forces.contact_ws{i}.bem={{normal_tolerance: 1.0e-6, tangential_tolerance: 1.0e-5}}"
+        ));
+        eq.push(format!("\"forces.contact_ws{i}.normal=hertz\""));
+        eq.push(format!("\"forces.contact_ws{i}.tangential=fastsim\""));
+        eq.push(format!("\"forces.contact_ws{i}.bem=null\""));
+    }
+    // the detailed forces are too rough for the start equilibrium's differences: it comes from
+    // the cheap stages (docs/vehicle.md)
+    det.push(format!("scenario.equilibrium_overrides=[{}]", eq.join(", ")));
+    let (detailed, _) = run_on_track("bem_exact_galpha", 1000.0, &det, 2);
+    let (rms, d) = rms_and_difference(&detailed, &cheap);
+    println!("ws1 lateral: detailed rms {:.3} mm, cheap − detailed rms {:.4} mm ({:.1} %)", rms * 1e3, d * 1e3, 100.0 * d / rms);
+    assert!(d < 0.15 * rms, "difference {d} m against rms {rms} m");
+}

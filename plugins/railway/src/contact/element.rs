@@ -296,9 +296,20 @@ impl MapSink<'_> {
 /// touching pose; the patch's point at index `c`), walking in direction `dir` (±1): the last
 /// index with `h < bound` before the line leaves the bound — or, where the line first leaves this
 /// patch's interpenetration (`h ≥ delta`) and then enters another one (`h < delta`: a second
-/// gap minimum, a patch of its own), the ridge between them. `None` where the bound reaches the
-/// end of the line (no bounded patch).
-fn own_extent(h: &[f64], c: usize, bound: f64, delta: f64, dir: isize) -> Option<usize> {
+/// gap minimum, a patch of its own), the ridge between them. With `neighbours` (the wheel has
+/// other patches: the contact search found the regions apart by its vertical-gap test) any
+/// descent past a ridge into `h < delta` ends the patch at the ridge, also where the line's
+/// normal distance stays below `delta` in between — else the two criteria disagree in a narrow
+/// band of poses and both patches carry both regions. `None` where the bound reaches the end of
+/// the line (no bounded patch).
+fn own_extent(
+    h: &[f64],
+    c: usize,
+    bound: f64,
+    delta: f64,
+    dir: isize,
+    neighbours: bool,
+) -> Option<usize> {
     let n = h.len() as isize;
     let (mut j, mut last) = (c as isize, c);
     let (mut left, mut ridge) = (false, (c, h[c]));
@@ -317,7 +328,8 @@ fn own_extent(h: &[f64], c: usize, bound: f64, delta: f64, dir: isize) -> Option
         if hn > ridge.1 {
             ridge = (next as usize, hn);
         }
-        if left && hn < delta {
+        let past_ridge = hn < ridge.1 && ridge.0 != c;
+        if (left || (neighbours && past_ridge)) && hn < delta {
             return Some(ridge.0);
         }
         j = next;
@@ -858,7 +870,7 @@ impl WheelRailContact {
             let r = match (self.normal, work.as_mut()) {
                 (NormalStage::Bem(o), Some(w)) => {
                     let slot = w.slot(side, cp.wheel_s);
-                    match self.bem_patch(&o, slot, side, cp, &pose, &rail, dx, ws, tr, v, vr, map) {
+                    match self.bem_patch(&o, slot, side, cp, np > 1, &pose, &rail, dx, ws, tr, v, vr, map) {
                         Ok(r) => Some(r),
                         // a patch the BEM cannot bound (e.g. conformal beyond ±max_half_width):
                         // Hertz + FASTSIM for this evaluation
@@ -1006,6 +1018,7 @@ impl WheelRailContact {
         w: &mut PatchWork,
         side: usize,
         cp: &ContactPoint,
+        neighbours: bool,
         pose: &WheelsetPose,
         rail: &RailPose,
         dxo: f64,
@@ -1035,8 +1048,8 @@ impl WheelRailContact {
             .gap_grid(side, &touch, rail, &cpt, 1, nl, o.dx, o.ds, &mut w.line);
         let c = nl / 2;
         let (jlo, jhi) = match (
-            own_extent(&w.line.h, c, bound, delta, -1),
-            own_extent(&w.line.h, c, bound, delta, 1),
+            own_extent(&w.line.h, c, bound, delta, -1, neighbours),
+            own_extent(&w.line.h, c, bound, delta, 1, neighbours),
         ) {
             (Some(lo), Some(hi)) => (lo, hi),
             _ => {
@@ -1964,18 +1977,31 @@ mod tests {
             })
             .collect();
         // the first minimum's own region towards the second ends at the ridge (j = 60)
-        let hi = own_extent(&line, 50, bound, delta, 1).unwrap();
+        let hi = own_extent(&line, 50, bound, delta, 1, false).unwrap();
         assert_eq!(hi, 60, "ends at {hi}");
         // away from the second region: the last point below the bound
-        let lo = own_extent(&line, 50, bound, delta, -1).unwrap();
+        let lo = own_extent(&line, 50, bound, delta, -1, false).unwrap();
         assert!(line[lo] < bound && line[lo - 1] >= bound, "lo {lo}");
         // seen from the second minimum, its own region ends at the same ridge
-        assert_eq!(own_extent(&line, 70, bound, delta, -1).unwrap(), 60);
+        assert_eq!(own_extent(&line, 70, bound, delta, -1, false).unwrap(), 60);
         // one region: the extent is where the line leaves the bound
         let single: Vec<f64> = (0..121).map(|j| k * (j as f64 - 60.0).powi(2)).collect();
-        let hi = own_extent(&single, 60, bound, delta, 1).unwrap();
+        let hi = own_extent(&single, 60, bound, delta, 1, false).unwrap();
         assert!(single[hi] < bound && single[hi + 1] >= bound);
+        // a ridge below the approach (one region by the line's distance): one patch carries
+        // both minima — unless the search found two patches, which then part at the ridge
+        let low: Vec<f64> = (0..121)
+            .map(|j| {
+                let j = j as f64;
+                (0.7 * k * (j - 50.0).powi(2)).min(0.7 * k * (j - 70.0).powi(2) + 2.0e-5)
+            })
+            .collect();
+        assert!(low[60] < delta);
+        let far = own_extent(&low, 50, bound, delta, 1, false).unwrap();
+        assert!(far > 70, "one patch ends at {far}");
+        let ridge = (50..=70).max_by(|&a, &b| low[a].total_cmp(&low[b])).unwrap();
+        assert_eq!(own_extent(&low, 50, bound, delta, 1, true).unwrap(), ridge);
         // a bound that reaches the end of the line: no bounded patch
-        assert!(own_extent(&vec![0.0; 21], 10, bound, delta, 1).is_none());
+        assert!(own_extent(&vec![0.0; 21], 10, bound, delta, 1, false).is_none());
     }
 }

@@ -218,17 +218,16 @@ fn coach_2km_fixed_step_agrees_with_error_control() {
     assert!(d < 0.02 * rms, "difference {d} m against rms {rms} m");
 }
 
-/// Issue #5's run with the cheap contact (online + region Hertz + FASTSIM, the models' stages)
+/// Issue #5's 2 km with the cheap contact (online + region Hertz + FASTSIM, the models' stages)
 /// and with the detailed contact (boundary elements + Kalker's exact theory at all eight
-/// wheels, 1 mm elements, tolerances 1e-6 / 1e-5), both on generalized-α at 1 ms, over the
-/// first 1 000 m: wheelset 1's lateral displacement agrees to 15 % of its rms (measured 8.8 %,
-/// 0.29 of 3.26 mm; the rms values themselves 1.6 % apart). The full 2 km does not complete yet
-/// with the detailed contact: its Newton iteration fails at s ≈ 1 046 m (t = 19.04 s) even in
-/// 64 sub-steps (docs/vehicle.md, "Detailed contact in the coach"). ≈ 14 min on 2 threads.
+/// wheels, 1 mm elements, tolerances 1e-6 / 1e-5), both on generalized-α at 1 ms: both
+/// complete, and wheelset 1's lateral displacement agrees to 15 % of its rms (measured 9.9 %,
+/// 0.31 of 3.14 mm; the rms values themselves 2.2 % apart; docs/vehicle.md, "Detailed contact
+/// in the coach"). ≈ 30 min on 2 threads.
 #[test]
 #[ignore]
 fn coach_cheap_and_detailed_contact_agree() {
-    let (cheap, _) = run_on_track("online_galpha", 1000.0, &fixed_step(), 2);
+    let (cheap, _) = run_on_track("online_galpha", 2000.0, &fixed_step(), 2);
     let mut det = fixed_step();
     let mut eq = Vec::new();
     for i in 1..=4 {
@@ -244,7 +243,7 @@ fn coach_cheap_and_detailed_contact_agree() {
     // the detailed forces are too rough for the start equilibrium's differences: it comes from
     // the cheap stages (docs/vehicle.md)
     det.push(format!("scenario.equilibrium_overrides=[{}]", eq.join(", ")));
-    let (detailed, _) = run_on_track("bem_exact_galpha", 1000.0, &det, 2);
+    let (detailed, _) = run_on_track("bem_exact_galpha", 2000.0, &det, 2);
     let (rms, d) = rms_and_difference(&detailed, &cheap);
     println!("ws1 lateral: detailed rms {:.3} mm, cheap − detailed rms {:.4} mm ({:.1} %)", rms * 1e3, d * 1e3, 100.0 * d / rms);
     assert!(d < 0.15 * rms, "difference {d} m against rms {rms} m");

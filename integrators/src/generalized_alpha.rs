@@ -578,7 +578,11 @@ impl GeneralizedAlpha {
             let t0 = self.t;
             crossed = true;
             for j in 1..=parts {
-                let tj = if j == parts { t1 } else { t0 + j as f64 * self.h };
+                let tj = if j == parts {
+                    t1
+                } else {
+                    t0 + j as f64 * self.h
+                };
                 if let Some(e) = self.attempt(sys, tj)? {
                     error = e;
                     crossed = false;

@@ -176,7 +176,7 @@ impl embers_integrators::OdeSystem for ForceStep {
 #[test]
 fn generalized_alpha_crosses_a_force_step_in_sub_steps() {
     let (h, v0, force): (f64, f64, f64) = (1e-3, 1.0, -10.0); // s, m/s, m/s²
-    // ρ∞ = 1: β' = β = 1/4; the landing point ε past the step lies inside the flip window
+                                                              // ρ∞ = 1: β' = β = 1/4; the landing point ε past the step lies inside the flip window
     let window = h * h * 0.25 * force.abs(); // m
     let q0 = -h * v0 + 0.4 * window; // m
     let s = Settings {
@@ -203,6 +203,9 @@ fn generalized_alpha_crosses_a_force_step_in_sub_steps() {
          (bound {bound:.1e}); {} steps, {} sub-steps, {} rejected",
         ys[0][0], st.steps, st.substeps, st.rejected
     );
-    assert!(st.rejected >= 1 && st.substeps > 0, "the crossing should need sub-steps");
+    assert!(
+        st.rejected >= 1 && st.substeps > 0,
+        "the crossing should need sub-steps"
+    );
     assert!(err < bound, "error {err:e} m above {bound:e} m");
 }

@@ -60,7 +60,8 @@ pub fn jacobian_by_differences(
                 }
                 1 => {
                     // a small rotation of the marker in world axes
-                    markers[k].rot = Rotation3::from_scaled_axis(axis * DELTA_POSE).matrix() * base.rot;
+                    markers[k].rot =
+                        Rotation3::from_scaled_axis(axis * DELTA_POSE).matrix() * base.rot;
                     DELTA_POSE
                 }
                 2 => {
@@ -137,6 +138,8 @@ mod tests {
         // one-sided differences: error ≈ δ |∂²F| / 2 ≈ 1e-7 m · k / l ≈ 1e-7 relative, plus round-off
         assert!(worst < 1e-5, "worst relative difference {worst:e}");
         // rotation of a point-like marker changes nothing
-        assert!(fd.iter().all(|b| (0..6).all(|r| (3..6).all(|c| b[r][c].abs() < 1e-6))));
+        assert!(fd
+            .iter()
+            .all(|b| (0..6).all(|r| (3..6).all(|c| b[r][c].abs() < 1e-6))));
     }
 }

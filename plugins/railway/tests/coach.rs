@@ -165,9 +165,14 @@ fn run_on_track(tag: &str, length: f64, extra: &[String], threads: usize) -> (Ve
         threads,
         ..Default::default()
     };
-    let (summary, rec) = embers_framework::simulate::run(&m, &opts).unwrap_or_else(|e| panic!("{tag}: {e}"));
+    let (summary, rec) =
+        embers_framework::simulate::run(&m, &opts).unwrap_or_else(|e| panic!("{tag}: {e}"));
     let t_end = (m.scenario.t_end - 1e-9).max(0.0);
-    assert!(summary.t_reached >= t_end, "{tag} reached {} s of {t_end} s", summary.t_reached);
+    assert!(
+        summary.t_reached >= t_end,
+        "{tag} reached {} s of {t_end} s",
+        summary.t_reached
+    );
     let k = rec.names.iter().position(|n| n == "ws1.q.ty").unwrap();
     println!(
         "{tag}: {:.1} s wall, real-time factor {:.3}, {:?}",
@@ -214,7 +219,12 @@ fn coach_2km_fixed_step_agrees_with_error_control() {
     ga_set.extend(fixed_step());
     let (ga, _) = run_on_track("table_galpha", 2000.0, &ga_set, 1);
     let (rms, d) = rms_and_difference(&bdf, &ga);
-    println!("ws1 lateral: rms {:.3} mm, difference rms {:.4} mm ({:.2} %)", rms * 1e3, d * 1e3, 100.0 * d / rms);
+    println!(
+        "ws1 lateral: rms {:.3} mm, difference rms {:.4} mm ({:.2} %)",
+        rms * 1e3,
+        d * 1e3,
+        100.0 * d / rms
+    );
     assert!(d < 0.02 * rms, "difference {d} m against rms {rms} m");
 }
 
@@ -242,9 +252,17 @@ fn coach_cheap_and_detailed_contact_agree() {
     }
     // the detailed forces are too rough for the start equilibrium's differences: it comes from
     // the cheap stages (docs/vehicle.md)
-    det.push(format!("scenario.equilibrium_overrides=[{}]", eq.join(", ")));
+    det.push(format!(
+        "scenario.equilibrium_overrides=[{}]",
+        eq.join(", ")
+    ));
     let (detailed, _) = run_on_track("bem_exact_galpha", 2000.0, &det, 2);
     let (rms, d) = rms_and_difference(&detailed, &cheap);
-    println!("ws1 lateral: detailed rms {:.3} mm, cheap − detailed rms {:.4} mm ({:.1} %)", rms * 1e3, d * 1e3, 100.0 * d / rms);
+    println!(
+        "ws1 lateral: detailed rms {:.3} mm, cheap − detailed rms {:.4} mm ({:.1} %)",
+        rms * 1e3,
+        d * 1e3,
+        100.0 * d / rms
+    );
     assert!(d < 0.15 * rms, "difference {d} m against rms {rms} m");
 }

@@ -631,7 +631,15 @@ fn map_channels_carry_the_pressure_and_the_frictional_power() {
 fn maps_are_left_out_only_where_nothing_is_recorded() {
     let geo = geometry();
     let wc = touching(&geo, 3e-3);
-    let ws = state(3e-3, wc.pose.z - 6e-5, wc.pose.roll, 1e-3, 10.0, 1.002, 0.01);
+    let ws = state(
+        3e-3,
+        wc.pose.z - 6e-5,
+        wc.pose.roll,
+        1e-3,
+        10.0,
+        1.002,
+        0.01,
+    );
     let el = element(Settings {
         map: Some(MapOptions::default()),
         ..Settings::default()
@@ -663,7 +671,15 @@ fn maps_are_left_out_only_where_nothing_is_recorded() {
 fn detailed_stage_tolerances_for_time_integration() {
     let geo = geometry();
     let wc = touching(&geo, 3e-3);
-    let ws = state(3e-3, wc.pose.z - 6e-5, wc.pose.roll, 1e-3, 20.0, 1.0003, 0.01);
+    let ws = state(
+        3e-3,
+        wc.pose.z - 6e-5,
+        wc.pose.roll,
+        1e-3,
+        20.0,
+        1.0003,
+        0.01,
+    );
     let tight = run(&element(detailed_settings(1e-3)), ws.clone());
     let loose = run(
         &element(Settings {

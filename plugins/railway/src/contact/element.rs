@@ -55,10 +55,10 @@ use crate::geometry::{
 use crate::profile::{rail_by_name, wheel_by_name};
 use crate::track::irregularity::IrregularitySpec;
 use crate::track::RailOffsets;
-use embers_framework::force::{
-    Energy, ForceElement, ForceInput, ForceOutput, MarkerId, MarkerState, ForceJacobian,
-};
 use embers_framework::force::differences::jacobian_by_differences;
+use embers_framework::force::{
+    Energy, ForceElement, ForceInput, ForceJacobian, ForceOutput, MarkerId, MarkerState,
+};
 use embers_framework::math::{Matrix3, Vector3};
 use embers_framework::model::registry::{Builder, ForceBuilder, Kind, ParamDoc, TypeInfo};
 use embers_framework::model::BuildContext;
@@ -870,7 +870,21 @@ impl WheelRailContact {
             let r = match (self.normal, work.as_mut()) {
                 (NormalStage::Bem(o), Some(w)) => {
                     let slot = w.slot(side, cp.wheel_s);
-                    match self.bem_patch(&o, slot, side, cp, np > 1, &pose, &rail, dx, ws, tr, v, vr, map) {
+                    match self.bem_patch(
+                        &o,
+                        slot,
+                        side,
+                        cp,
+                        np > 1,
+                        &pose,
+                        &rail,
+                        dx,
+                        ws,
+                        tr,
+                        v,
+                        vr,
+                        map,
+                    ) {
                         Ok(r) => Some(r),
                         // a patch the BEM cannot bound (e.g. conformal beyond ±max_half_width):
                         // Hertz + FASTSIM for this evaluation
@@ -1294,7 +1308,11 @@ impl WheelRailContact {
             let (mp, mw) = maps.split_at_mut(np);
             // the maps only where the channels are recorded: their per-point binning would be
             // a fifth of the integrator's evaluations (the channels stay zero in those)
-            let (mp, mw): (&mut [f64], &mut [f64]) = if inp.record { (mp, mw) } else { (&mut [], &mut []) };
+            let (mp, mw): (&mut [f64], &mut [f64]) = if inp.record {
+                (mp, mw)
+            } else {
+                (&mut [], &mut [])
+            };
             let mut sink = MapSink {
                 opt: if inp.record { self.map } else { None },
                 p: mp,
@@ -1966,9 +1984,9 @@ mod tests {
     #[test]
     fn a_patch_ends_at_the_ridge_before_a_neighbouring_region() {
         let (delta, bound) = (1.0e-4, 1.6e-4); // m: approach, headroom × approach
-        // h = k (j − j_i)² (+ 20 µm) about minima at j = 50 and 70: the ridge at j = 60 is
-        // 130 µm high, above the approach and below the bound, so the two regions are apart
-        // at the approach and joined at the bound
+                                               // h = k (j − j_i)² (+ 20 µm) about minima at j = 50 and 70: the ridge at j = 60 is
+                                               // 130 µm high, above the approach and below the bound, so the two regions are apart
+                                               // at the approach and joined at the bound
         let k = 1.3e-6; // m per index²
         let line: Vec<f64> = (0..121)
             .map(|j| {
@@ -1999,7 +2017,9 @@ mod tests {
         assert!(low[60] < delta);
         let far = own_extent(&low, 50, bound, delta, 1, false).unwrap();
         assert!(far > 70, "one patch ends at {far}");
-        let ridge = (50..=70).max_by(|&a, &b| low[a].total_cmp(&low[b])).unwrap();
+        let ridge = (50..=70)
+            .max_by(|&a, &b| low[a].total_cmp(&low[b]))
+            .unwrap();
         assert_eq!(own_extent(&low, 50, bound, delta, 1, true).unwrap(), ridge);
         // a bound that reaches the end of the line: no bounded patch
         assert!(own_extent(&vec![0.0; 21], 10, bound, delta, 1, false).is_none());

@@ -1308,15 +1308,18 @@ impl WheelRailContact {
             let (mp, mw) = maps.split_at_mut(np);
             // the maps only where the channels are recorded: their per-point binning would be
             // a fifth of the integrator's evaluations (the channels stay zero in those)
-            let (mp, mw): (&mut [f64], &mut [f64]) = if inp.record {
-                (mp, mw)
+            let mut sink = if inp.record {
+                MapSink {
+                    opt: self.map,
+                    p: mp,
+                    w: mw,
+                }
             } else {
-                (&mut [], &mut [])
-            };
-            let mut sink = MapSink {
-                opt: if inp.record { self.map } else { None },
-                p: mp,
-                w: mw,
+                MapSink {
+                    opt: None,
+                    p: &mut [],
+                    w: &mut [],
+                }
             };
             let mut best = 0.0;
             let (mut sfn, mut sfx, mut sfy, mut smz) = (0.0, 0.0, 0.0, 0.0);
@@ -1983,10 +1986,10 @@ mod tests {
     /// region (the wheel load doubled at the coach's first flange-root contact, t = 1.52 s).
     #[test]
     fn a_patch_ends_at_the_ridge_before_a_neighbouring_region() {
+        // h = k (j − j_i)² (+ 20 µm) about minima at j = 50 and 70: the ridge at j = 60 is
+        // 130 µm high, above the approach and below the bound, so the two regions are apart
+        // at the approach and joined at the bound
         let (delta, bound) = (1.0e-4, 1.6e-4); // m: approach, headroom × approach
-                                               // h = k (j − j_i)² (+ 20 µm) about minima at j = 50 and 70: the ridge at j = 60 is
-                                               // 130 µm high, above the approach and below the bound, so the two regions are apart
-                                               // at the approach and joined at the bound
         let k = 1.3e-6; // m per index²
         let line: Vec<f64> = (0..121)
             .map(|j| {

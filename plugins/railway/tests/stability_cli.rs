@@ -367,3 +367,39 @@ fn ramp_and_bifurcation_run_on_the_small_model() {
     assert_eq!(amp.len(), 2);
     assert!(out.join("bifurcation.png").exists());
 }
+
+/// A vehicle whose longitudinal motion rests on the creep forces alone (the coach's carbody) has
+/// no static equilibrium on a decelerating frame: the ramp must start from the steady rolling at
+/// its start speed (before the fix: "static equilibrium not found" at the body's x velocity).
+#[test]
+fn ramp_starts_a_longitudinally_free_wheelset_from_the_steady_rolling() {
+    let text = std::fs::read_to_string(model_file()).unwrap();
+    let free = text
+        .replace("dofs: [ty, tz, rx, rz]", "dofs: [tx, ty, tz, rx, rz]")
+        .replace("q0: [0, ", "q0: [0, 0, ");
+    assert_ne!(free, text);
+    let dir = tmp("free_x");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("free_x_wheelset.yaml");
+    std::fs::write(&path, free).unwrap();
+    let out = tmp("free_x_ramp");
+    let a = args(&[
+        path.to_str().unwrap(),
+        "--method",
+        "ramp",
+        "--from",
+        "250",
+        "--to",
+        "200",
+        "--decel",
+        "10",
+        "--window",
+        "0.5",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let StabilityResult::Ramp(r) = compute(&a).unwrap() else {
+        panic!("not a ramp result")
+    };
+    assert!((r.speed_kmh.last().unwrap() - 200.0).abs() < 0.1);
+}

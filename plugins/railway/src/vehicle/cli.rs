@@ -174,7 +174,12 @@ impl Setup {
 
     /// Load the model with `base` overrides (speed, ...) followed by the user's.
     fn load(&self, base: &[String]) -> embers_framework::Result<Model> {
-        let ov: Vec<String> = base.iter().chain(&self.user).cloned().collect();
+        self.load_with(base, &[])
+    }
+
+    /// Load with `base`, then the user's overrides, then `last`.
+    fn load_with(&self, base: &[String], last: &[String]) -> embers_framework::Result<Model> {
+        let ov: Vec<String> = base.iter().chain(&self.user).chain(last).cloned().collect();
         embers_framework::model::load(&self.model, &ov, &self.registry)
     }
 
@@ -425,7 +430,25 @@ const SETTLE_T: f64 = 1.2;
 fn ramp(a: &StabilityArgs, setup: &Setup) -> anyhow::Result<RampResult> {
     let (from, to) = (a.from.unwrap_or_default(), a.to.unwrap_or_default());
     let t_end = (from - to) / 3.6 / a.decel;
-    let model = setup.load(&run_overrides(a, setup, from, -a.decel, t_end))?;
+    let base = run_overrides(a, setup, from, -a.decel, t_end);
+    let mut model = setup.load(&base)?;
+    if model.scenario.static_equilibrium {
+        // a decelerating vehicle has no static equilibrium (its wheels' spin must slow down, its
+        // bodies lean on the longitudinal creep forces): the run starts from the steady rolling
+        // at the start speed, the user's own equilibrium overrides kept
+        let mut eq: Vec<String> = model
+            .scenario
+            .equilibrium_overrides
+            .iter()
+            .map(|o| format!("\"{}\"", o.replace('\\', "\\\\").replace('"', "\\\"")))
+            .collect();
+        eq.push("\"parameters.accel=0\"".into());
+        let last = [format!(
+            "scenario.equilibrium_overrides=[{}]",
+            eq.join(", ")
+        )];
+        model = setup.load_with(&base, &last)?;
+    }
     let (t, y) = run_channel(&model, &a.out.join("ramp_run"), &a.channel)?;
     let speed: Vec<f64> = t.iter().map(|t| from - 3.6 * a.decel * t).collect();
     let amp = sliding_amplitude(&t, &y, a.window);

@@ -175,8 +175,8 @@ impl embers_integrators::OdeSystem for ForceStep {
 
 #[test]
 fn generalized_alpha_crosses_a_force_step_in_sub_steps() {
+    // ρ∞ = 1: β' = β = 1/4; the landing point ε past the step lies inside the flip window
     let (h, v0, force): (f64, f64, f64) = (1e-3, 1.0, -10.0); // s, m/s, m/s²
-                                                              // ρ∞ = 1: β' = β = 1/4; the landing point ε past the step lies inside the flip window
     let window = h * h * 0.25 * force.abs(); // m
     let q0 = -h * v0 + 0.4 * window; // m
     let s = Settings {

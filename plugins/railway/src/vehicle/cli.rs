@@ -440,7 +440,7 @@ fn ramp(a: &StabilityArgs, setup: &Setup) -> anyhow::Result<RampResult> {
             .scenario
             .equilibrium_overrides
             .iter()
-            .map(|o| format!("\"{}\"", o.replace('\\', "\\\\").replace('"', "\\\"")))
+            .map(|o| serde_json::Value::from(o.as_str()).to_string()) // a JSON string is YAML
             .collect();
         eq.push("\"parameters.accel=0\"".into());
         let last = [format!(

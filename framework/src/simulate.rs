@@ -46,6 +46,8 @@ pub struct RunSummary {
     pub stats: embers_integrators::Stats,
     /// final values of the channels
     pub final_values: Vec<(String, f64)>,
+    /// state vector at `t_reached` (a later run can start from it, e.g. path following)
+    pub final_state: Vec<f64>,
     /// how the static equilibrium search ended, when the scenario asks for one (as in the
     /// manifest)
     pub static_equilibrium: Option<crate::engine::equilibrium::EquilibriumReport>,
@@ -128,9 +130,9 @@ pub fn run(model: &Model, opts: &RunOptions) -> Result<(RunSummary, Recording)> 
     );
     csv.flush()?;
     let wall = start.elapsed().as_secs_f64();
-    let (t_reached, stats, err) = match result {
-        Ok((t, s)) => (t, s, None),
-        Err((t, s, e)) => (t, s, Some(e)),
+    let (t_reached, stats, final_state, err) = match result {
+        Ok((t, s, y)) => (t, s, y, None),
+        Err((t, s, e)) => (t, s, Vec::new(), Some(e)),
     };
     manifest.t_reached = t_reached;
     manifest.wall_time_s = wall;
@@ -195,6 +197,7 @@ pub fn run(model: &Model, opts: &RunOptions) -> Result<(RunSummary, Recording)> 
             samples: rec.t.len(),
             stats,
             final_values,
+            final_state,
             static_equilibrium: manifest.static_equilibrium.clone(),
         },
         rec,
@@ -250,7 +253,7 @@ fn integrate(
     evaluations: &mut u64,
     equilibrium: &mut Option<crate::engine::equilibrium::EquilibriumReport>,
     threads: usize,
-) -> std::result::Result<(f64, embers_integrators::Stats), Failure> {
+) -> std::result::Result<(f64, embers_integrators::Stats, Vec<f64>), Failure> {
     let sc = &model.scenario;
     let mut sys = MultibodySystem::new(model);
     sys.set_threads(threads)
@@ -373,5 +376,5 @@ fn integrate(
     if let Some(b) = &bar {
         b.finish();
     }
-    Ok((t_last, integ.stats().clone()))
+    Ok((t_last, integ.stats().clone(), y))
 }

@@ -71,7 +71,13 @@ struct StepStart {
 
 enum Newton {
     Converged,
-    Failed { nonfinite: bool },
+    Failed {
+        nonfinite: bool,
+    },
+    /// the right-hand side refused an iterate (e.g. a wheel pushed deep into its rail by a stale
+    /// iteration matrix): treated as a failed iteration, so that a fresh matrix and shorter
+    /// sub-steps are tried before the error is reported
+    Refused(IntegratorError),
 }
 
 /// Generalized-α (Chung & Hulbert 1993, Arnold & Brüls 2007 form), fixed step.
@@ -421,7 +427,9 @@ impl GeneralizedAlpha {
         for it in 0..MAX_NEWTON {
             self.trial_state(sys);
             self.stats.rhs_evals += 1;
-            sys.rhs(t1, &self.y_trial, &mut self.f_trial)?;
+            if let Err(e) = sys.rhs(t1, &self.y_trial, &mut self.f_trial) {
+                return Ok((Newton::Refused(e), it + 1));
+            }
             for i in 0..m {
                 self.dx[i] = self.f_trial[n_q + i] - self.x[i];
             }
@@ -482,6 +490,14 @@ impl GeneralizedAlpha {
                         self.lu_valid = false;
                     }
                     return Ok(None);
+                }
+                Newton::Refused(e) => {
+                    self.stats.rejected += 1;
+                    if !self.jac_fresh {
+                        self.lu_valid = false;
+                        continue;
+                    }
+                    return Ok(Some(e));
                 }
                 Newton::Failed { nonfinite } => {
                     self.stats.rejected += 1;
@@ -559,8 +575,10 @@ impl GeneralizedAlpha {
 
     /// One step of the fixed grid t_k = t_base + k h. Where Newton fails even with a fresh
     /// iteration matrix (a kink of the right-hand side larger than the step can follow, e.g. a
-    /// wheel–rail contact point jumping across the profile), the grid step is crossed in 2, 4, …
-    /// 2^MAX_HALVINGS equal sub-steps, and the next grid step is h again.
+    /// wheel–rail contact point jumping across the profile, or an iterate the right-hand side
+    /// refuses, e.g. a wheel driven into its flange), the grid step is crossed in 2, 4, …
+    /// 2^MAX_HALVINGS equal sub-steps, and the next grid step is h again; the error of the
+    /// finest try is reported if even that fails.
     fn step(&mut self, sys: &mut dyn OdeSystem) -> Result<(), IntegratorError> {
         let h = self.settings.h_fixed;
         let t1 = self.t_base + (self.k + 1) as f64 * h;

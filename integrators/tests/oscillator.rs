@@ -209,3 +209,94 @@ fn generalized_alpha_crosses_a_force_step_in_sub_steps() {
     );
     assert!(err < bound, "error {err:e} m above {bound:e} m");
 }
+
+/// A mass running into a thin repelling layer, q'' = F for −a < q < 0 (a potential step, like
+/// the ForceStep above), whose right-hand side refuses a state deeper than `a` (as the
+/// wheel–rail contact refuses a wheel deep inside its rail). The true motion turns at the depth
+/// v0²/(2F) < a and leaves at −v0 (the layer is conservative). The first 1 ms step's predictor
+/// lands 0.8 mm deep and is refused; the step must be crossed in sub-steps instead of ending the
+/// run with the refusal.
+struct RefusingLayer {
+    force: f64,
+    depth_max: f64,
+}
+
+impl embers_integrators::OdeSystem for RefusingLayer {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(
+        &mut self,
+        _t: f64,
+        y: &[f64],
+        f: &mut [f64],
+    ) -> Result<(), embers_integrators::IntegratorError> {
+        if y[0] < -self.depth_max {
+            return Err(embers_integrators::IntegratorError::System(format!(
+                "{:.3} mm inside the layer",
+                -y[0] * 1e3
+            )));
+        }
+        f[0] = y[1];
+        f[1] = if y[0] < 0.0 { self.force } else { 0.0 };
+        Ok(())
+    }
+    fn jacobian_sparsity(&self) -> embers_integrators::Sparsity {
+        embers_integrators::Sparsity::from_entries(2, [(0, 1), (1, 0)])
+    }
+    fn second_order(&self) -> Option<embers_integrators::SecondOrderLayout> {
+        Some(embers_integrators::SecondOrderLayout {
+            n_q: 1,
+            n_v: 1,
+            n_z: 0,
+        })
+    }
+}
+
+#[test]
+fn generalized_alpha_crosses_a_refused_iterate_in_sub_steps() {
+    let (force, v0, q0): (f64, f64, f64) = (2000.0, -1.0, 0.2e-3); // m/s², m/s, m
+    let depth = v0 * v0 / (2.0 * force); // m, closed-form turning depth: 0.25 mm
+    let mut sys = RefusingLayer {
+        force,
+        depth_max: 1.6 * depth,
+    };
+    let s = Settings {
+        h_fixed: 1e-3,
+        rho_inf: 1.0,
+        rtol: 1e-10,
+        atol: 1e-12,
+        ..Settings::default()
+    };
+    let mut integ = GeneralizedAlpha::new(s);
+    integ.init(&mut sys, 0.0, &[q0, v0]).unwrap();
+    let t_end = 0.01; // s
+    let times: Vec<f64> = (1..=10).map(|k| t_end * k as f64 / 10.0).collect();
+    let ys = run(&mut integ, &mut sys, &times);
+    let st = integ.stats().clone();
+    let v_out = ys.last().unwrap()[1];
+    println!(
+        "refusing layer: rebound velocity {v_out:.5} m/s (closed form {:.1}); {} steps, {} \
+         sub-steps, {} rejected",
+        -v0, st.steps, st.substeps, st.rejected
+    );
+    assert!(
+        st.rejected >= 1 && st.substeps > 0,
+        "the entry should need sub-steps"
+    );
+    // the force acts over part of each of the two crossing (sub-)steps: the velocity is off by
+    // at most F h_sub per crossing; the refusal makes the entry a sub-step (h_sub ≤ h/2), the
+    // exit may be a grid step: bound F (h/2 + h)
+    let bound = force * 1.5e-3;
+    let err = (v_out + v0).abs();
+    assert!(
+        err < bound,
+        "rebound velocity {v_out} m/s, {err:.3} m/s off -v0 (bound {bound})"
+    );
+    // free flight after the impact: q grows at the rebound velocity
+    let dq = ys[9][0] - ys[8][0];
+    assert!(
+        (dq - v_out * 1e-3).abs() < 1e-9,
+        "not in free flight: Δq {dq} m"
+    );
+}

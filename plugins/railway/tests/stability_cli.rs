@@ -208,6 +208,8 @@ fn bad_arguments_are_refused() {
         "-1",
     ]);
     assert!(e.contains("--duration"), "{e}");
+    let e = err(&["--method", "eigen", "--speeds", "100", "--follow"]);
+    assert!(e.contains("--follow is for --method bifurcation"), "{e}");
     let e = err(&["--method", "modal", "--speeds", "100"]);
     assert!(e.contains("unknown"), "{e}");
     // a missing model file
@@ -402,4 +404,90 @@ fn ramp_starts_a_longitudinally_free_wheelset_from_the_steady_rolling() {
         panic!("not a ramp result")
     };
     assert!((r.speed_kmh.last().unwrap() - 200.0).abs() < 0.1);
+}
+
+/// Above its critical speed the flangeless wheelset's oscillation grows until the wheel runs off
+/// the crown (the contact element refuses it); that run is reported and the set goes on with the
+/// next speed, its results written, and the command still ends with an error.
+#[test]
+fn bifurcation_reports_a_stopped_run_and_goes_on() {
+    let m = model_arg();
+    let out = tmp("bifurcation_stopped");
+    let a = args(&[
+        &m,
+        "--method",
+        "bifurcation",
+        "--speeds",
+        "450,150",
+        "--duration",
+        "1.0",
+        "--window",
+        "0.3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let e = run_stability(&a).unwrap_err().to_string();
+    assert!(
+        e.contains("1 of 2 runs stopped") && e.contains("450"),
+        "{e}"
+    );
+    let man: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    let res = &man["results"];
+    let failed = res["failed"].as_array().unwrap();
+    assert_eq!(failed.len(), 1);
+    assert_eq!(failed[0]["speed_kmh"].as_f64(), Some(450.0));
+    assert!(failed[0]["error"]
+        .as_str()
+        .unwrap()
+        .contains("inside its rail"));
+    let amp = res["amplitude_mm"].as_array().unwrap();
+    assert!(
+        amp[0].is_null() && amp[1].as_f64().unwrap().is_finite(),
+        "{amp:?}"
+    );
+    let csv = std::fs::read_to_string(out.join("bifurcation.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert!(rows[0].ends_with(",0") && rows[1].ends_with(",1"), "{csv}");
+}
+
+/// Path following: the speeds run from the highest down, each run from the previous run's final
+/// state moved onto the new speed's steady rolling; on the symmetric ideal track the steady
+/// lateral displacement is zero, so the second run starts exactly where the first ended.
+#[test]
+fn follow_starts_each_run_from_the_previous_final_state() {
+    let m = model_arg();
+    let out = tmp("bifurcation_follow");
+    let a = args(&[
+        &m,
+        "--method",
+        "bifurcation",
+        "--follow",
+        "--speeds",
+        "140,150",
+        "--duration",
+        "0.4",
+        "--window",
+        "0.1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    run_stability(&a).unwrap();
+    let StabilityResult::Bifurcation(b) = compute(&a).unwrap() else {
+        panic!("not a bifurcation result")
+    };
+    assert_eq!(b.speed_kmh, vec![150.0, 140.0]);
+    let series = |v: &str| -> Vec<f64> {
+        let text = std::fs::read_to_string(out.join(format!("run_{v}kmh/timeseries.csv"))).unwrap();
+        text.lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
+            .collect()
+    };
+    let (first, second) = (series("150"), series("140"));
+    let (end, start) = (*first.last().unwrap(), second[0]);
+    println!("follow: y at the end of 150 km/h {end:e} m, at the start of 140 km/h {start:e} m");
+    // the kick's response is still millimetres at 0.4 s: a fresh start would be at 0
+    assert!(end.abs() > 1e-4, "{end}");
+    assert!((start - end).abs() < 1e-9, "{start} vs {end}");
 }

@@ -49,9 +49,15 @@ pub struct StabilityArgs {
     /// ramp and bifurcation: window of the amplitude max |y| [s].
     #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub window: f64,
-    /// ramp: amplitude below which the limit cycle has died out [mm].
+    /// ramp and bifurcation --follow: amplitude below which the limit cycle has died out [mm].
     #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
     pub threshold: f64,
+    /// bifurcation: path following. The speeds run from the highest down; the first starts from
+    /// the kick, every further one from the previous run's final state (its deviation from the
+    /// steady rolling carried onto the steady rolling at the new speed), so the limit-cycle
+    /// branch is followed down to where it ends: the nonlinear critical speed.
+    #[arg(long)]
+    pub follow: bool,
     /// ramp and bifurcation: the lateral displacement channel recorded.
     #[arg(long, default_value = "ws1.q.ty")]
     pub channel: String,
@@ -231,9 +237,16 @@ pub struct RampResult {
 /// Results of `--method bifurcation`.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct BifurcationResult {
+    /// in the order run (descending with `--follow`)
     pub speed_kmh: Vec<f64>,
-    /// max |y| over the last window of each run [mm]
+    /// max |y| over the last window of each run [mm]; NaN where the run stopped
     pub amplitude_mm: Vec<f64>,
+    /// the runs that stopped: (speed [km/h], why); the set goes on without them
+    pub failed: Vec<(f64, String)>,
+    /// `--follow`: the lowest speed of the followed branch still above `--threshold` [km/h]
+    /// (the nonlinear critical speed lies between it and the next lower speed run)
+    pub lowest_cycle_kmh: Option<f64>,
+    pub note: Option<String>,
 }
 
 /// Results of one `embers stability` command.
@@ -264,6 +277,7 @@ pub fn validate(a: &StabilityArgs) -> anyhow::Result<()> {
                 positive("--tol", a.tol)?;
             } else {
                 positive("--duration", a.duration)?;
+                positive("--threshold", a.threshold)?;
                 positive("--window", a.window)?;
                 if a.window > a.duration {
                     anyhow::bail!(
@@ -292,6 +306,9 @@ pub fn validate(a: &StabilityArgs) -> anyhow::Result<()> {
             positive("--threshold", a.threshold)?;
         }
         m => anyhow::bail!("--method `{m}`: unknown (eigen, ramp or bifurcation)"),
+    }
+    if a.follow && a.method != "bifurcation" {
+        anyhow::bail!("--follow is for --method bifurcation");
     }
     Ok(())
 }
@@ -486,23 +503,104 @@ fn ramp(a: &StabilityArgs, setup: &Setup) -> anyhow::Result<RampResult> {
     })
 }
 
+/// max |y| over the last `w` seconds of a run
+fn last_window_max(t: &[f64], y: &[f64], w: f64) -> f64 {
+    let t_last = t.last().copied().unwrap_or(0.0);
+    t.iter()
+        .zip(y)
+        .filter(|(t, _)| **t >= t_last - w)
+        .fold(0.0f64, |m, (_, y)| m.max(y.abs()))
+}
+
 fn bifurcation(a: &StabilityArgs, setup: &Setup) -> anyhow::Result<BifurcationResult> {
-    let speeds = parse_speeds(a.speeds.as_deref().unwrap_or_default())?;
-    let mut amp = Vec::with_capacity(speeds.len());
-    for &v in &speeds {
-        let model = setup.load(&run_overrides(a, setup, v, 0.0, a.duration))?;
-        let (t, y) = run_channel(&model, &a.out.join(format!("run_{v}kmh")), &a.channel)?;
-        let t_last = t.last().copied().unwrap_or(0.0);
-        let m = t
-            .iter()
-            .zip(&y)
-            .filter(|(t, _)| **t >= t_last - a.window)
-            .fold(0.0f64, |m, (_, y)| m.max(y.abs()));
-        amp.push(m * 1e3);
+    let mut speeds = parse_speeds(a.speeds.as_deref().unwrap_or_default())?;
+    if a.follow {
+        speeds.sort_by(|p, q| q.total_cmp(p));
+        speeds.dedup();
     }
+    let thr = a.threshold;
+    let mut amp = Vec::with_capacity(speeds.len());
+    let mut failed = Vec::new();
+    // --follow: the last run's final state and the steady rolling it deviates from
+    let mut previous: Option<(Vec<f64>, Vec<f64>)> = None;
+    let mut lowest_cycle = None;
+    let mut branch_alive = true;
+    for &v in &speeds {
+        let dir = a.out.join(format!("run_{v}kmh"));
+        let mut o = run_overrides(a, setup, v, 0.0, a.duration);
+        let start = match previous.take() {
+            Some((y_end, y_steady_old)) => {
+                o.push("parameters.kick=0".into());
+                let (_, y_steady) = setup.steady(v)?;
+                let y0: Vec<f64> = y_steady
+                    .iter()
+                    .zip(y_end.iter().zip(&y_steady_old))
+                    .map(|(s, (e, s_old))| s + (e - s_old))
+                    .collect();
+                Some((y0, y_steady))
+            }
+            None => None,
+        };
+        let mut model = setup.load(&o)?;
+        let steady_here = match start {
+            Some((y0, y_steady)) => {
+                model.y0 = y0;
+                model.scenario.static_equilibrium = false;
+                Some(y_steady)
+            }
+            None => None,
+        };
+        let opts = embers_framework::simulate::RunOptions {
+            out_dir: dir.clone(),
+            ..Default::default()
+        };
+        let k = |names: &[String]| names.iter().position(|n| n == &a.channel);
+        match embers_framework::simulate::run(&model, &opts) {
+            Ok((summary, rec)) => {
+                let k = k(&rec.names).ok_or_else(|| {
+                    anyhow::anyhow!(
+                        "channel `{}` not recorded (give another with --channel)",
+                        a.channel
+                    )
+                })?;
+                let m = 1e3 * last_window_max(&rec.t, &rec.values[k], a.window);
+                amp.push(m);
+                if a.follow {
+                    if branch_alive && m >= thr {
+                        lowest_cycle = Some(v);
+                    } else {
+                        branch_alive = false;
+                    }
+                    let y_steady = match steady_here {
+                        Some(s) => s,
+                        None => setup.steady(v)?.1,
+                    };
+                    previous = Some((summary.final_state, y_steady));
+                }
+            }
+            // a stopped run is reported and skipped; a followed branch starts again from a kick
+            Err(e) => {
+                amp.push(f64::NAN);
+                failed.push((v, format!("{e}")));
+            }
+        }
+    }
+    let note = match (a.follow, lowest_cycle, branch_alive) {
+        (false, ..) => None,
+        (true, None, _) => Some(format!(
+            "no limit cycle above {thr} mm at the highest speed: nothing to follow"
+        )),
+        (true, Some(v), true) => Some(format!(
+            "the followed branch is still above {thr} mm at the lowest speed run ({v} km/h)"
+        )),
+        (true, Some(_), false) => None,
+    };
     Ok(BifurcationResult {
         speed_kmh: speeds,
         amplitude_mm: amp,
+        failed,
+        lowest_cycle_kmh: if branch_alive { None } else { lowest_cycle },
+        note,
     })
 }
 
@@ -534,6 +632,9 @@ pub fn result_json(r: &StabilityResult) -> serde_json::Value {
         StabilityResult::Bifurcation(b) => serde_json::json!({
             "speed_kmh": v(&b.speed_kmh),
             "amplitude_mm": v(&b.amplitude_mm),
+            "failed": b.failed.iter().map(|(s, e)| serde_json::json!({"speed_kmh": r6(*s), "error": e})).collect::<Vec<_>>(),
+            "lowest_cycle_kmh": b.lowest_cycle_kmh.map(r6),
+            "note": b.note,
         }),
     }
 }
@@ -605,12 +706,25 @@ pub fn run_stability(a: &StabilityArgs) -> anyhow::Result<()> {
             files.push(png);
         }
         StabilityResult::Bifurcation(b) => {
+            let csv = a.out.join("bifurcation.csv");
+            let mut f = std::io::BufWriter::new(
+                std::fs::File::create(&csv)
+                    .map_err(|e| anyhow::anyhow!("cannot write '{}': {e}", csv.display()))?,
+            );
+            writeln!(f, "speed_kmh,amplitude_mm,completed")?;
+            for (v, m) in b.speed_kmh.iter().zip(&b.amplitude_mm) {
+                writeln!(f, "{v},{m},{}", u8::from(m.is_finite()))?;
+            }
+            f.flush()?;
+            files.push(csv);
             let png = a.out.join("bifurcation.png");
+            // stopped runs (NaN) are left out of the line
             let mut pts: Vec<(f64, f64)> = b
                 .speed_kmh
                 .iter()
                 .copied()
                 .zip(b.amplitude_mm.iter().copied())
+                .filter(|p| p.1.is_finite())
                 .collect();
             pts.sort_by(|p, q| p.0.total_cmp(&q.0));
             xy_plot(
@@ -644,7 +758,7 @@ pub fn run_stability(a: &StabilityArgs) -> anyhow::Result<()> {
     let mut o = std::io::stdout().lock();
     if a.json {
         writeln!(o, "{}", serde_json::to_string_pretty(&summary)?)?;
-        return Ok(());
+        return stopped_runs(&r);
     }
     match &r {
         StabilityResult::Eigen(e) => {
@@ -688,12 +802,39 @@ pub fn run_stability(a: &StabilityArgs) -> anyhow::Result<()> {
         StabilityResult::Bifurcation(b) => {
             writeln!(o, "{:>12} {:>16}", "speed km/h", "amplitude mm")?;
             for (v, m) in b.speed_kmh.iter().zip(&b.amplitude_mm) {
-                writeln!(o, "{v:>12.1} {m:>16.4}")?;
+                match b.failed.iter().find(|(s, _)| s == v) {
+                    Some((_, e)) => writeln!(o, "{v:>12.1} {:>16}  {e}", "stopped")?,
+                    None => writeln!(o, "{v:>12.1} {m:>16.4}")?,
+                }
+            }
+            if let Some(v) = b.lowest_cycle_kmh {
+                writeln!(
+                    o,
+                    "followed limit cycle (amplitude of {} above {} mm) down to {v:.1} km/h",
+                    a.channel, a.threshold
+                )?;
+            }
+            if let Some(n) = &b.note {
+                writeln!(o, "{n}")?;
             }
         }
     }
     for f in &files {
         writeln!(o, "wrote {}", f.display())?;
+    }
+    stopped_runs(&r)
+}
+
+/// A set with stopped runs keeps its results (written above) and still ends with an error.
+fn stopped_runs(r: &StabilityResult) -> anyhow::Result<()> {
+    if let StabilityResult::Bifurcation(b) = r {
+        if let Some((v, e)) = b.failed.first() {
+            anyhow::bail!(
+                "{} of {} runs stopped (`failed` in manifest.json), the first at {v} km/h: {e}",
+                b.failed.len(),
+                b.speed_kmh.len()
+            );
+        }
     }
     Ok(())
 }

@@ -9,10 +9,12 @@ name: coach_60E1_1to40_1435_elastic_wheelsets
 parameters:
   speed_kmh: 200              # km/h, running speed
   speed: "${speed_kmh / 3.6}" # m/s, at t = 0
-  accel: 0.0                  # m/s^2, constant acceleration of the vehicle frame (speed ramps)
+  accel: 0.0                  # m/s^2, constant acceleration of the vehicle frame (speed ramps),
+                              # also applied to every body by `gravity` (see there)
   length: 2000                # m, track length run
   mu: 0.35                    # wheel-rail friction coefficient
   r0: 0.46                    # m, nominal rolling radius (MB vehicle 1)
+  i_spin: 112.0               # kg m^2, spin inertia of a rigid wheelset (MB vehicle 1)
   kick: 0.0                   # N, lateral force pulse on wheelset 1 (0.1-0.2 s) to disturb the run
   irregularity_scale: 1.0     # scale of the ERRI B176 low irregularity (0: ideal track)
   irregularity_seed: 1
@@ -292,9 +294,13 @@ joints:
     parent: vehicle/ws4_track
     child: track_ws4
 forces:
+  # g_x = accel: a speed ramp decelerates every body with the frame (and brake_wsN the spin of
+  # the wheelsets). Nothing else holds the vehicle back along the track (its longitudinal motion
+  # rests on the creep forces alone): without it the coach would coast on at the start speed
+  # while the frame slows down. Both vanish at constant speed (accel = 0).
   - name: gravity
     type: gravity
-    g: [0, 0, "${-g}"]
+    g: ["${accel}", 0, "${-g}"]
   - name: kick_ws1
     type: prescribed_load
     marker: ws1

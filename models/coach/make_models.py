@@ -38,10 +38,12 @@ name: coach_{name}
 parameters:
   speed_kmh: 200              # km/h, running speed
   speed: "${{speed_kmh / 3.6}}" # m/s, at t = 0
-  accel: 0.0                  # m/s^2, constant acceleration of the vehicle frame (speed ramps)
+  accel: 0.0                  # m/s^2, constant acceleration of the vehicle frame (speed ramps),
+                              # also applied to every body by `gravity` (see there)
   length: 2000                # m, track length run
   mu: 0.35                    # wheel-rail friction coefficient
   r0: 0.46                    # m, nominal rolling radius (MB vehicle 1)
+  i_spin: 112.0               # kg m^2, spin inertia of a rigid wheelset (MB vehicle 1)
   kick: 0.0                   # N, lateral force pulse on wheelset 1 (0.1-0.2 s) to disturb the run
   irregularity_scale: 1.0     # scale of the ERRI B176 low irregularity (0: ideal track)
   irregularity_seed: 1
@@ -169,7 +171,7 @@ def bodies(elastic=False):
             s += f"""  - name: {w}
     type: rigid
     mass: 1813                        # kg
-    inertia: [1120, 112, 1120]        # kg m^2 (spin about y)
+    inertia: [1120, "${{i_spin}}", 1120]  # kg m^2 (spin about y)
     markers:
       - {{name: box_l, position: [0, "${{b_prim}}", 0]}}
       - {{name: box_r, position: [0, "${{-b_prim}}", 0]}}
@@ -236,14 +238,27 @@ def joints(elastic=False):
 
 def forces(rail, incl, gauge, elastic=False):
     s = """forces:
+  # g_x = accel: a speed ramp decelerates every body with the frame (and brake_wsN the spin of
+  # the wheelsets). Nothing else holds the vehicle back along the track (its longitudinal motion
+  # rests on the creep forces alone): without it the coach would coast on at the start speed
+  # while the frame slows down. Both vanish at constant speed (accel = 0).
   - name: gravity
     type: gravity
-    g: [0, 0, "${-g}"]
+    g: ["${accel}", 0, "${-g}"]
   - name: kick_ws1
     type: prescribed_load
     marker: ws1
     force: [0, "${kick}", 0]
     time: {law: table, points: [[0, 0], [0.1, 0], [0.11, 1], [0.19, 1], [0.2, 0], [1, 0]]}
+"""
+    if not elastic:
+        # the elastic wheelsets' spin inertia is their FE model's: their ramp lag is left to the
+        # creep forces (and shows in the ramp's measured speed)
+        for w, _, _ in WHEELSETS:
+            s += f"""  - name: brake_{w}                 # spin deceleration of a speed ramp, I_y accel / r0
+    type: prescribed_load
+    marker: {w}
+    torque: [0, "${{i_spin * accel / r0}}", 0]
 """
     for b, _ in BOGIES:
         for side in ("l", "r"):

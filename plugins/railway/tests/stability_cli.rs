@@ -373,6 +373,11 @@ fn ramp_and_bifurcation_run_on_the_small_model() {
 /// A vehicle whose longitudinal motion rests on the creep forces alone (the coach's carbody) has
 /// no static equilibrium on a decelerating frame: the ramp must start from the steady rolling at
 /// its start speed (before the fix: "static equilibrium not found" at the body's x velocity).
+/// Nor does the frame's deceleration slow such a vehicle down: nothing pulls it back, so it coasts
+/// on at the start speed (the coach did so in session 9, at 400 km/h through a "ramp" to
+/// 100 km/h). The ramp refuses that, and with the deceleration applied to the bodies (gravity
+/// with g_x = accel, a brake torque on the spin) the wheelset follows the frame down to the end
+/// speed.
 #[test]
 fn ramp_starts_a_longitudinally_free_wheelset_from_the_steady_rolling() {
     let text = std::fs::read_to_string(model_file()).unwrap();
@@ -380,30 +385,49 @@ fn ramp_starts_a_longitudinally_free_wheelset_from_the_steady_rolling() {
         .replace("dofs: [ty, tz, rx, rz]", "dofs: [tx, ty, tz, rx, rz]")
         .replace("q0: [0, ", "q0: [0, 0, ");
     assert_ne!(free, text);
+    // the field decelerates the bodies, a brake torque I_y·accel/r0 the wheels' spin (without it
+    // the creep forces would slow the spin and push the wheelset forward)
+    let braked = free.replace(
+        "g: [0, 0, -9.81]}",
+        &format!(
+            "g: [\"${{accel}}\", 0, -9.81]}}\n  - {{name: brake, type: prescribed_load, marker: \
+             wheels, torque: [0, \"${{120 * accel / {R0}}}\", 0]}}"
+        ),
+    );
+    assert_ne!(braked, free);
     let dir = tmp("free_x");
     std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("free_x_wheelset.yaml");
-    std::fs::write(&path, free).unwrap();
-    let out = tmp("free_x_ramp");
-    let a = args(&[
-        path.to_str().unwrap(),
-        "--method",
-        "ramp",
-        "--from",
-        "250",
-        "--to",
-        "200",
-        "--decel",
-        "10",
-        "--window",
-        "0.5",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    let StabilityResult::Ramp(r) = compute(&a).unwrap() else {
+    let ramp = |name: &str, yaml: &str| {
+        let path = dir.join(format!("{name}.yaml"));
+        std::fs::write(&path, yaml).unwrap();
+        let out = tmp(&format!("{name}_ramp"));
+        let a = args(&[
+            path.to_str().unwrap(),
+            "--method",
+            "ramp",
+            "--from",
+            "250",
+            "--to",
+            "200",
+            "--decel",
+            "10",
+            "--window",
+            "0.5",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        compute(&a)
+    };
+    let e = ramp("free_x_wheelset", &free).unwrap_err().to_string();
+    println!("{e}");
+    assert!(e.contains("did not follow its decelerating frame"), "{e}");
+    let StabilityResult::Ramp(r) = ramp("braked_wheelset", &braked).unwrap() else {
         panic!("not a ramp result")
     };
-    assert!((r.speed_kmh.last().unwrap() - 200.0).abs() < 0.1);
+    // the wheelset's own speed: the frame's 200 km/h at the end, up to the spin's creep lag
+    let v_end = *r.speed_kmh.last().unwrap();
+    println!("braked wheelset: {v_end:.3} km/h at the end");
+    assert!((v_end - 200.0).abs() < 0.5, "{v_end}");
 }
 
 /// Above its critical speed the flangeless wheelset's oscillation grows until the wheel runs off

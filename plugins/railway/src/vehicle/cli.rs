@@ -14,6 +14,7 @@ use embers_framework::engine::equilibrium::{static_equilibrium, EquilibriumOptio
 use embers_framework::engine::system::MultibodySystem;
 use embers_framework::model::registry::Registry;
 use embers_framework::model::Model;
+use embers_framework::simulate::Recording;
 use plotters::prelude::*;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -382,28 +383,36 @@ fn eigen(a: &StabilityArgs, setup: &Setup) -> anyhow::Result<EigenResult> {
     })
 }
 
-/// Run `model` into `dir` and return (t, the channel's values).
-fn run_channel(model: &Model, dir: &Path, channel: &str) -> anyhow::Result<(Vec<f64>, Vec<f64>)> {
-    let opts = embers_framework::simulate::RunOptions {
-        out_dir: dir.to_path_buf(),
-        ..Default::default()
-    };
-    let (_, rec) = embers_framework::simulate::run(model, &opts)
-        .map_err(|e| anyhow::anyhow!("run in '{}': {e}", dir.display()))?;
+/// The values of `channel` in a recording.
+fn channel_of<'r>(rec: &'r Recording, channel: &str) -> anyhow::Result<&'r [f64]> {
     let k = rec.names.iter().position(|n| n == channel).ok_or_else(|| {
         anyhow::anyhow!("channel `{channel}` not recorded (give another with --channel)")
     })?;
-    Ok((rec.t, rec.values[k].clone()))
+    Ok(&rec.values[k])
 }
 
-/// Overrides of a time run: recording only `channel`, no plots of the model file.
+/// The longitudinal velocity channel of the body whose lateral displacement is `channel`
+/// (`ws1.q.ty` → `ws1.v.tx`): relative to the moving frame, when the body has that coordinate.
+fn longitudinal_velocity_channel(channel: &str) -> Option<String> {
+    channel
+        .split_once(".q.")
+        .map(|(body, _)| format!("{body}.v.tx"))
+}
+
+/// Overrides of a time run: recording only `channels`, no plots of the model file.
 fn run_overrides(
     a: &StabilityArgs,
     setup: &Setup,
     kmh: f64,
     accel: f64,
     t_end: f64,
+    channels: &[&str],
 ) -> Vec<String> {
+    let list = channels
+        .iter()
+        .map(|c| serde_json::Value::from(*c).to_string())
+        .collect::<Vec<_>>()
+        .join(", ");
     let mut o = vec![
         format!("parameters.speed_kmh={kmh}"),
         format!("parameters.accel={accel}"),
@@ -416,10 +425,10 @@ fn run_overrides(
         o.push(format!("scenario={{t_end: {t_end}}}"));
     }
     if setup.has_outputs {
-        o.push(format!("outputs.channels=[\"{}\"]", a.channel));
+        o.push(format!("outputs.channels=[{list}]"));
         o.push("outputs.plots=[]".into());
     } else {
-        o.push(format!("outputs={{channels: [\"{}\"]}}", a.channel));
+        o.push(format!("outputs={{channels: [{list}]}}"));
     }
     o
 }
@@ -447,7 +456,10 @@ const SETTLE_T: f64 = 1.2;
 fn ramp(a: &StabilityArgs, setup: &Setup) -> anyhow::Result<RampResult> {
     let (from, to) = (a.from.unwrap_or_default(), a.to.unwrap_or_default());
     let t_end = (from - to) / 3.6 / a.decel;
-    let base = run_overrides(a, setup, from, -a.decel, t_end);
+    let vx_channel = longitudinal_velocity_channel(&a.channel);
+    let mut channels = vec![a.channel.as_str()];
+    channels.extend(vx_channel.as_deref());
+    let base = run_overrides(a, setup, from, -a.decel, t_end, &channels);
     let mut model = setup.load(&base)?;
     if model.scenario.static_equilibrium {
         // a decelerating vehicle has no static equilibrium (its wheels' spin must slow down, its
@@ -466,9 +478,35 @@ fn ramp(a: &StabilityArgs, setup: &Setup) -> anyhow::Result<RampResult> {
         )];
         model = setup.load_with(&base, &last)?;
     }
-    let (t, y) = run_channel(&model, &a.out.join("ramp_run"), &a.channel)?;
-    let speed: Vec<f64> = t.iter().map(|t| from - 3.6 * a.decel * t).collect();
-    let amp = sliding_amplitude(&t, &y, a.window);
+    let dir = a.out.join("ramp_run");
+    let opts = embers_framework::simulate::RunOptions {
+        out_dir: dir.clone(),
+        ..Default::default()
+    };
+    let (_, rec) = embers_framework::simulate::run(&model, &opts)
+        .map_err(|e| anyhow::anyhow!("run in '{}': {e}", dir.display()))?;
+    let (t, y) = (&rec.t, channel_of(&rec, &a.channel)?);
+    // the speed of the body itself: the frame's plus its own longitudinal velocity in the frame
+    // (a vehicle that only rolls on its wheels is not slowed down by the frame: without a force
+    // that decelerates it, e.g. `gravity` with g_x = accel, it coasts on at the start speed)
+    let vx: Option<&[f64]> = vx_channel.as_deref().and_then(|c| channel_of(&rec, c).ok());
+    let speed: Vec<f64> = t
+        .iter()
+        .enumerate()
+        .map(|(i, t)| from - 3.6 * a.decel * t + vx.map_or(0.0, |v| 3.6 * v[i]))
+        .collect();
+    if let (Some(&v_end), Some(c)) = (speed.last(), vx_channel.as_deref().filter(|_| vx.is_some()))
+    {
+        if v_end - to > 0.25 * (from - to) {
+            anyhow::bail!(
+                "the vehicle did not follow its decelerating frame: `{c}` gives {v_end:.1} km/h at \
+                 the end of the ramp to {to} km/h. Its longitudinal motion has nothing that slows \
+                 it down; apply the deceleration to the bodies, e.g. a `gravity` element with \
+                 g = [accel, 0, -g] (as in models/coach/)"
+            );
+        }
+    }
+    let amp = sliding_amplitude(t, y, a.window);
     let thr = a.threshold * 1e-3;
     let usable = |i: usize| t[i] - 0.5 * a.window >= SETTLE_T;
     let last_above = (0..t.len()).rev().find(|&i| usable(i) && amp[i] >= thr);
@@ -527,7 +565,7 @@ fn bifurcation(a: &StabilityArgs, setup: &Setup) -> anyhow::Result<BifurcationRe
     let mut branch_alive = true;
     for &v in &speeds {
         let dir = a.out.join(format!("run_{v}kmh"));
-        let mut o = run_overrides(a, setup, v, 0.0, a.duration);
+        let mut o = run_overrides(a, setup, v, 0.0, a.duration, &[a.channel.as_str()]);
         let start = match previous.take() {
             Some((y_end, y_steady_old)) => {
                 o.push("parameters.kick=0".into());
@@ -554,16 +592,9 @@ fn bifurcation(a: &StabilityArgs, setup: &Setup) -> anyhow::Result<BifurcationRe
             out_dir: dir.clone(),
             ..Default::default()
         };
-        let k = |names: &[String]| names.iter().position(|n| n == &a.channel);
         match embers_framework::simulate::run(&model, &opts) {
             Ok((summary, rec)) => {
-                let k = k(&rec.names).ok_or_else(|| {
-                    anyhow::anyhow!(
-                        "channel `{}` not recorded (give another with --channel)",
-                        a.channel
-                    )
-                })?;
-                let m = 1e3 * last_window_max(&rec.t, &rec.values[k], a.window);
+                let m = 1e3 * last_window_max(&rec.t, channel_of(&rec, &a.channel)?, a.window);
                 amp.push(m);
                 if a.follow {
                     if branch_alive && m >= thr {

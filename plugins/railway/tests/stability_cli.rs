@@ -515,3 +515,50 @@ fn follow_starts_each_run_from_the_previous_final_state() {
     assert!(end.abs() > 1e-4, "{end}");
     assert!((start - end).abs() < 1e-9, "{start} vs {end}");
 }
+
+/// The shipped coach decelerates with its frame in a ramp (gravity g_x = accel and the wheelsets'
+/// brake torques of models/coach/make_models.py): wheelset 1's own speed at the end of a short
+/// ramp is the end speed. Before the fix the coach coasted on at the start speed.
+#[test]
+fn coach_follows_its_decelerating_frame() {
+    let model = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../models/coach/coach_60E1_1to40_1435.yaml")
+        .display()
+        .to_string();
+    let out = tmp("coach_ramp");
+    let mut argv = vec![
+        model.as_str(),
+        "--method",
+        "ramp",
+        "--from",
+        "250",
+        "--to",
+        "200",
+        "--decel",
+        "5",
+        "--kick",
+        "0",
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "integrator.method=generalized_alpha",
+        "--set",
+        "integrator.h_fixed=1.0e-3",
+        "--set",
+        "integrator.rtol=0.1",
+        "--set",
+        "integrator.atol=1.0e-4",
+    ];
+    let tables: Vec<String> = (1..=4)
+        .map(|n| format!("forces.contact_ws{n}.geometry=table"))
+        .collect();
+    for t in &tables {
+        argv.extend(["--set", t.as_str()]);
+    }
+    let StabilityResult::Ramp(r) = compute(&args(&argv)).unwrap() else {
+        panic!("not a ramp result")
+    };
+    let v_end = *r.speed_kmh.last().unwrap();
+    println!("coach: wheelset 1 at {v_end:.3} km/h at the end of the ramp to 200 km/h");
+    assert!((v_end - 200.0).abs() < 0.5, "{v_end}");
+}

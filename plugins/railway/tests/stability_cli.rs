@@ -355,9 +355,9 @@ fn ramp_and_bifurcation_run_on_the_small_model() {
         "--speeds",
         "150,100",
         "--duration",
-        "0.6",
+        "2.0",
         "--window",
-        "0.3",
+        "0.6",
         "--out",
         out.to_str().unwrap(),
     ]);
@@ -365,9 +365,18 @@ fn ramp_and_bifurcation_run_on_the_small_model() {
     let man: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
     let amp = man["results"]["amplitude_mm"].as_array().unwrap();
-    println!("bifurcation amplitudes {amp:?}");
+    let trend = man["results"]["trend"].as_array().unwrap();
+    println!("bifurcation amplitudes {amp:?}, trends {trend:?}");
     assert_eq!(amp.len(), 2);
     assert!(out.join("bifurcation.png").exists());
+    // below the linear critical speed the eigenvalues are damped: the kick's response decays
+    // (window 0.6 s ≥ one kinematic period at 100 km/h, 16.5 m / 27.8 m/s)
+    for r in trend {
+        assert!(
+            r.as_f64().unwrap() < embers_railway::vehicle::cli::SETTLED,
+            "{trend:?}"
+        );
+    }
 }
 
 /// A vehicle whose longitudinal motion rests on the creep forces alone (the coach's carbody) has
@@ -561,4 +570,80 @@ fn coach_follows_its_decelerating_frame() {
     let v_end = *r.speed_kmh.last().unwrap();
     println!("coach: wheelset 1 at {v_end:.3} km/h at the end of the ramp to 200 km/h");
     assert!((v_end - 200.0).abs() < 0.5, "{v_end}");
+}
+
+/// The two nonlinear methods on the shipped coach (60E1 1:40 / 1435, geometry tables, BDF): the
+/// amplitude of the flange-contact limit cycle that a slow ramp passes through at 270–280 km/h
+/// is the one the path-following constant-speed runs settle on at 275 km/h. Independent runs
+/// (a decelerating run against constant-speed runs started from each other's final states)
+/// agree only if the ramp is quasi-static and the vehicle really runs at the speed claimed; the
+/// session-9 ramp, which coasted at its start speed, kept 7.8 mm at every "speed" where the
+/// constant-speed runs give 6.8 mm at 275 km/h. About 6 min on one core: `--ignored`.
+#[test]
+#[ignore]
+fn coach_ramp_and_path_following_agree() {
+    let model = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../models/coach/coach_60E1_1to40_1435.yaml")
+        .display()
+        .to_string();
+    let tables: Vec<String> = (1..=4)
+        .map(|n| format!("forces.contact_ws{n}.geometry=table"))
+        .collect();
+    let with_tables = |mut v: Vec<&'static str>, out: &PathBuf| -> StabilityArgs {
+        let out = out.to_str().unwrap().to_string();
+        let mut argv: Vec<String> = vec![model.clone()];
+        argv.extend(v.drain(..).map(String::from));
+        argv.extend(["--out".to_string(), out]);
+        for t in &tables {
+            argv.extend(["--set".to_string(), t.clone()]);
+        }
+        args(&argv.iter().map(String::as_str).collect::<Vec<_>>())
+    };
+    let ramp = with_tables(
+        vec![
+            "--method", "ramp", "--from", "300", "--to", "240", "--decel", "0.5",
+        ],
+        &tmp("coach_ramp_300"),
+    );
+    let StabilityResult::Ramp(r) = compute(&ramp).unwrap() else {
+        panic!("not a ramp result")
+    };
+    let ramp_amp = r
+        .speed_kmh
+        .iter()
+        .zip(&r.y_mm)
+        .filter(|(v, _)| (270.0..=280.0).contains(*v))
+        .fold(0.0f64, |m, (_, y)| m.max(y.abs()));
+    let follow = with_tables(
+        vec![
+            "--method",
+            "bifurcation",
+            "--follow",
+            "--speeds",
+            "300,275",
+            "--duration",
+            "8",
+        ],
+        &tmp("coach_follow_300"),
+    );
+    let StabilityResult::Bifurcation(b) = compute(&follow).unwrap() else {
+        panic!("not a bifurcation result")
+    };
+    let follow_amp = b.amplitude_mm[1];
+    println!(
+        "coach 60E1 1:40/1435: ramp max |y| at 270-280 km/h {ramp_amp:.3} mm, path following \
+         at 275 km/h {follow_amp:.3} mm (at 300: {:.3} mm)",
+        b.amplitude_mm[0]
+    );
+    // the ramp crosses the band in 5.6 s at 0.5 m/s², during which the cycle's amplitude falls
+    // by ≈ 0.1 mm per 10 km/h (6.84 at 275 against 7.16 mm at 300 km/h): 3 % covers that slope
+    assert!(
+        ramp_amp > 5.0,
+        "no flange-contact cycle in the ramp: {ramp_amp} mm"
+    );
+    let rel = (ramp_amp - follow_amp).abs() / follow_amp;
+    assert!(
+        rel < 0.03,
+        "ramp {ramp_amp} mm against path following {follow_amp} mm"
+    );
 }

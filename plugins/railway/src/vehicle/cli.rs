@@ -242,10 +242,13 @@ pub struct BifurcationResult {
     pub speed_kmh: Vec<f64>,
     /// max |y| over the last window of each run [mm]; NaN where the run stopped
     pub amplitude_mm: Vec<f64>,
+    /// that amplitude over the one of the window before it [-]: about 1 on a limit cycle, below
+    /// [`SETTLED`] for a motion still decaying (NaN where the run is shorter than two windows)
+    pub trend: Vec<f64>,
     /// the runs that stopped: (speed [km/h], why); the set goes on without them
     pub failed: Vec<(f64, String)>,
-    /// `--follow`: the lowest speed of the followed branch still above `--threshold` [km/h]
-    /// (the nonlinear critical speed lies between it and the next lower speed run)
+    /// `--follow`: the lowest speed of the followed branch still above `--threshold` [km/h] and
+    /// not decaying (the nonlinear critical speed lies between it and the next lower speed run)
     pub lowest_cycle_kmh: Option<f64>,
     pub note: Option<String>,
 }
@@ -541,13 +544,33 @@ fn ramp(a: &StabilityArgs, setup: &Setup) -> anyhow::Result<RampResult> {
     })
 }
 
-/// max |y| over the last `w` seconds of a run
-fn last_window_max(t: &[f64], y: &[f64], w: f64) -> f64 {
+/// A run's amplitude counts as a limit cycle only when it has settled: its last window's max |y|
+/// is at least this fraction of the window's before (a slowly decaying motion is not a cycle).
+pub const SETTLED: f64 = 0.95;
+
+/// max |y| over the last `w` seconds of a run, and its ratio to the max over the `w` seconds
+/// before them (NaN when the run is shorter than 2w)
+fn last_window_max(t: &[f64], y: &[f64], w: f64) -> (f64, f64) {
     let t_last = t.last().copied().unwrap_or(0.0);
-    t.iter()
-        .zip(y)
-        .filter(|(t, _)| **t >= t_last - w)
-        .fold(0.0f64, |m, (_, y)| m.max(y.abs()))
+    let t0 = t.first().copied().unwrap_or(0.0);
+    let max_in = |a: f64, b: f64| {
+        t.iter()
+            .zip(y)
+            .filter(|(t, _)| **t >= a && **t <= b)
+            .fold(0.0f64, |m, (_, y)| m.max(y.abs()))
+    };
+    let last = max_in(t_last - w, t_last);
+    let trend = if t_last - 2.0 * w >= t0 {
+        let before = max_in(t_last - 2.0 * w, t_last - w);
+        if before > 0.0 {
+            last / before
+        } else {
+            f64::NAN
+        }
+    } else {
+        f64::NAN
+    };
+    (last, trend)
 }
 
 fn bifurcation(a: &StabilityArgs, setup: &Setup) -> anyhow::Result<BifurcationResult> {
@@ -558,6 +581,7 @@ fn bifurcation(a: &StabilityArgs, setup: &Setup) -> anyhow::Result<BifurcationRe
     }
     let thr = a.threshold;
     let mut amp = Vec::with_capacity(speeds.len());
+    let mut trend = Vec::with_capacity(speeds.len());
     let mut failed = Vec::new();
     // --follow: the last run's final state and the steady rolling it deviates from
     let mut previous: Option<(Vec<f64>, Vec<f64>)> = None;
@@ -594,10 +618,13 @@ fn bifurcation(a: &StabilityArgs, setup: &Setup) -> anyhow::Result<BifurcationRe
         };
         match embers_framework::simulate::run(&model, &opts) {
             Ok((summary, rec)) => {
-                let m = 1e3 * last_window_max(&rec.t, channel_of(&rec, &a.channel)?, a.window);
+                let (m, r) = last_window_max(&rec.t, channel_of(&rec, &a.channel)?, a.window);
+                let m = 1e3 * m;
                 amp.push(m);
+                trend.push(r);
                 if a.follow {
-                    if branch_alive && m >= thr {
+                    // a decaying motion ends the branch (an unknown trend does not)
+                    if branch_alive && m >= thr && !(r < SETTLED) {
                         lowest_cycle = Some(v);
                     } else {
                         branch_alive = false;
@@ -612,6 +639,7 @@ fn bifurcation(a: &StabilityArgs, setup: &Setup) -> anyhow::Result<BifurcationRe
             // a stopped run is reported and skipped; a followed branch starts again from a kick
             Err(e) => {
                 amp.push(f64::NAN);
+                trend.push(f64::NAN);
                 failed.push((v, format!("{e}")));
             }
         }
@@ -619,16 +647,18 @@ fn bifurcation(a: &StabilityArgs, setup: &Setup) -> anyhow::Result<BifurcationRe
     let note = match (a.follow, lowest_cycle, branch_alive) {
         (false, ..) => None,
         (true, None, _) => Some(format!(
-            "no limit cycle above {thr} mm at the highest speed: nothing to follow"
+            "no settled limit cycle above {thr} mm at the highest speed: nothing to follow"
         )),
         (true, Some(v), true) => Some(format!(
-            "the followed branch is still above {thr} mm at the lowest speed run ({v} km/h)"
+            "the followed branch is still above {thr} mm (and not decaying) at the lowest speed \
+             run ({v} km/h)"
         )),
         (true, Some(_), false) => None,
     };
     Ok(BifurcationResult {
         speed_kmh: speeds,
         amplitude_mm: amp,
+        trend,
         failed,
         lowest_cycle_kmh: if branch_alive { None } else { lowest_cycle },
         note,
@@ -663,6 +693,7 @@ pub fn result_json(r: &StabilityResult) -> serde_json::Value {
         StabilityResult::Bifurcation(b) => serde_json::json!({
             "speed_kmh": v(&b.speed_kmh),
             "amplitude_mm": v(&b.amplitude_mm),
+            "trend": v(&b.trend),
             "failed": b.failed.iter().map(|(s, e)| serde_json::json!({"speed_kmh": r6(*s), "error": e})).collect::<Vec<_>>(),
             "lowest_cycle_kmh": b.lowest_cycle_kmh.map(r6),
             "note": b.note,
@@ -742,9 +773,9 @@ pub fn run_stability(a: &StabilityArgs) -> anyhow::Result<()> {
                 std::fs::File::create(&csv)
                     .map_err(|e| anyhow::anyhow!("cannot write '{}': {e}", csv.display()))?,
             );
-            writeln!(f, "speed_kmh,amplitude_mm,completed")?;
-            for (v, m) in b.speed_kmh.iter().zip(&b.amplitude_mm) {
-                writeln!(f, "{v},{m},{}", u8::from(m.is_finite()))?;
+            writeln!(f, "speed_kmh,amplitude_mm,trend,completed")?;
+            for ((v, m), r) in b.speed_kmh.iter().zip(&b.amplitude_mm).zip(&b.trend) {
+                writeln!(f, "{v},{m},{r},{}", u8::from(m.is_finite()))?;
             }
             f.flush()?;
             files.push(csv);
@@ -831,11 +862,16 @@ pub fn run_stability(a: &StabilityArgs) -> anyhow::Result<()> {
             )?,
         },
         StabilityResult::Bifurcation(b) => {
-            writeln!(o, "{:>12} {:>16}", "speed km/h", "amplitude mm")?;
-            for (v, m) in b.speed_kmh.iter().zip(&b.amplitude_mm) {
+            writeln!(
+                o,
+                "{:>12} {:>16} {:>8}",
+                "speed km/h", "amplitude mm", "trend"
+            )?;
+            for ((v, m), r) in b.speed_kmh.iter().zip(&b.amplitude_mm).zip(&b.trend) {
                 match b.failed.iter().find(|(s, _)| s == v) {
                     Some((_, e)) => writeln!(o, "{v:>12.1} {:>16}  {e}", "stopped")?,
-                    None => writeln!(o, "{v:>12.1} {m:>16.4}")?,
+                    None if *r < SETTLED => writeln!(o, "{v:>12.1} {m:>16.4} {r:>8.3}  decaying")?,
+                    None => writeln!(o, "{v:>12.1} {m:>16.4} {r:>8.3}")?,
                 }
             }
             if let Some(v) = b.lowest_cycle_kmh {

@@ -76,8 +76,9 @@ enum Newton {
     },
     /// the right-hand side refused an iterate (e.g. a wheel pushed deep into its rail by a stale
     /// iteration matrix): treated as a failed iteration, so that a fresh matrix and shorter
-    /// sub-steps are tried before the error is reported
-    Refused(IntegratorError),
+    /// sub-steps are tried before the error is reported; `true` when it was the predictor
+    /// (which no iteration matrix changes)
+    Refused(IntegratorError, bool),
 }
 
 /// Generalized-α (Chung & Hulbert 1993, Arnold & Brüls 2007 form), fixed step.
@@ -428,7 +429,7 @@ impl GeneralizedAlpha {
             self.trial_state(sys);
             self.stats.rhs_evals += 1;
             if let Err(e) = sys.rhs(t1, &self.y_trial, &mut self.f_trial) {
-                return Ok((Newton::Refused(e), it + 1));
+                return Ok((Newton::Refused(e, it == 0), it + 1));
             }
             for i in 0..m {
                 self.dx[i] = self.f_trial[n_q + i] - self.x[i];
@@ -491,9 +492,9 @@ impl GeneralizedAlpha {
                     }
                     return Ok(None);
                 }
-                Newton::Refused(e) => {
+                Newton::Refused(e, predictor) => {
                     self.stats.rejected += 1;
-                    if !self.jac_fresh {
+                    if !self.jac_fresh && !predictor {
                         self.lu_valid = false;
                         continue;
                     }
@@ -618,7 +619,14 @@ impl GeneralizedAlpha {
         // back to the grid step with the last jacobian; Newton re-evaluates it if it fails
         self.lu_valid = self.factor_matrix(self.t_j).is_ok();
         if !crossed {
-            return Err(error);
+            return Err(match error {
+                IntegratorError::System(why) => IntegratorError::System(format!(
+                    "{why} (also in {} equal sub-steps of the {h:e} s step from t = {} s)",
+                    1u64 << MAX_HALVINGS,
+                    self.t
+                )),
+                e => e,
+            });
         }
         self.k += 1;
         Ok(())

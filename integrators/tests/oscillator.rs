@@ -293,7 +293,8 @@ fn generalized_alpha_crosses_a_refused_iterate_in_sub_steps() {
         err < bound,
         "rebound velocity {v_out} m/s, {err:.3} m/s off -v0 (bound {bound})"
     );
-    // free flight after the impact: q grows at the rebound velocity
+    // it has left the layer outwards and flies freely: q grows at the rebound velocity
+    assert!(v_out > 0.0 && ys[9][0] > 0.0, "not reflected: {:?}", ys[9]);
     let dq = ys[9][0] - ys[8][0];
     assert!(
         (dq - v_out * 1e-3).abs() < 1e-9,

@@ -506,10 +506,12 @@ fn follow_starts_each_run_from_the_previous_final_state() {
         out.to_str().unwrap(),
     ]);
     run_stability(&a).unwrap();
-    let StabilityResult::Bifurcation(b) = compute(&a).unwrap() else {
-        panic!("not a bifurcation result")
-    };
-    assert_eq!(b.speed_kmh, vec![150.0, 140.0]);
+    let man: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(
+        man["results"]["speed_kmh"],
+        serde_json::json!([150.0, 140.0])
+    );
     let series = |v: &str| -> Vec<f64> {
         let text = std::fs::read_to_string(out.join(format!("run_{v}kmh/timeseries.csv"))).unwrap();
         text.lines()

@@ -489,6 +489,15 @@ fn ramp(a: &StabilityArgs, setup: &Setup) -> anyhow::Result<RampResult> {
     let (_, rec) = embers_framework::simulate::run(&model, &opts)
         .map_err(|e| anyhow::anyhow!("run in '{}': {e}", dir.display()))?;
     let (t, y) = (&rec.t, channel_of(&rec, &a.channel)?);
+    // the x velocity is in the moving frame only for a body jointed to a frame (not to a bogie)
+    let on_frame = |c: &str| {
+        let body = c.split_once(".v.").map_or(c, |(b, _)| b);
+        model.bodies.iter().any(|b| {
+            b.name == body
+                && matches!(b.joint.parent, embers_framework::model::Owner::Frame(k) if k > 0)
+        })
+    };
+    let vx_channel = vx_channel.filter(|c| on_frame(c));
     // the speed of the body itself: the frame's plus its own longitudinal velocity in the frame
     // (a vehicle that only rolls on its wheels is not slowed down by the frame: without a force
     // that decelerates it, e.g. `gravity` with g_x = accel, it coasts on at the start speed)
@@ -502,8 +511,8 @@ fn ramp(a: &StabilityArgs, setup: &Setup) -> anyhow::Result<RampResult> {
     {
         if v_end - to > 0.25 * (from - to) {
             anyhow::bail!(
-                "the vehicle did not follow its decelerating frame: `{c}` gives {v_end:.1} km/h at \
-                 the end of the ramp to {to} km/h. Its longitudinal motion has nothing that slows \
+                "the vehicle did not follow its decelerating frame: with `{c}` it runs at \
+                 {v_end:.1} km/h at the end of the ramp to {to} km/h. Its longitudinal motion has nothing that slows \
                  it down; apply the deceleration to the bodies, e.g. a `gravity` element with \
                  g = [accel, 0, -g] (as in models/coach/)"
             );
@@ -573,70 +582,97 @@ fn last_window_max(t: &[f64], y: &[f64], w: f64) -> (f64, f64) {
     (last, trend)
 }
 
+/// The follow state: a run's final state and the steady rolling it deviates from.
+type FollowState = (Vec<f64>, Vec<f64>);
+
+/// One constant-speed run of a bifurcation set at `v` km/h, from the kick or (`from`) from a
+/// previous run's final state: (amplitude [m], trend, its follow state when `a.follow`).
+fn bifurcation_run(
+    a: &StabilityArgs,
+    setup: &Setup,
+    v: f64,
+    from: Option<&FollowState>,
+) -> anyhow::Result<(f64, f64, Option<FollowState>)> {
+    let mut o = run_overrides(a, setup, v, 0.0, a.duration, &[a.channel.as_str()]);
+    let mut steady = None;
+    let y0 = match from {
+        Some((y_end, y_steady_old)) => {
+            o.push("parameters.kick=0".into());
+            let (_, y_steady) = setup.steady(v)?;
+            // additive in the coordinates: exact for what does not change with the speed
+            // (the lateral motion), the steady parts (spin rates, deflections) replaced
+            let y0: Vec<f64> = y_steady
+                .iter()
+                .zip(y_end.iter().zip(y_steady_old))
+                .map(|(s, (e, s_old))| s + (e - s_old))
+                .collect();
+            steady = Some(y_steady);
+            Some(y0)
+        }
+        None => None,
+    };
+    let mut model = setup.load(&o)?;
+    if let Some(y0) = y0 {
+        model.y0 = y0;
+        model.scenario.static_equilibrium = false;
+    }
+    let opts = embers_framework::simulate::RunOptions {
+        out_dir: a.out.join(format!("run_{v}kmh")),
+        ..Default::default()
+    };
+    let (summary, rec) = embers_framework::simulate::run(&model, &opts)?;
+    let (m, r) = last_window_max(&rec.t, channel_of(&rec, &a.channel)?, a.window);
+    let state = if a.follow {
+        let y_steady = match steady {
+            Some(s) => s,
+            None => setup.steady(v)?.1,
+        };
+        Some((summary.final_state, y_steady))
+    } else {
+        None
+    };
+    Ok((m, r, state))
+}
+
 fn bifurcation(a: &StabilityArgs, setup: &Setup) -> anyhow::Result<BifurcationResult> {
     let mut speeds = parse_speeds(a.speeds.as_deref().unwrap_or_default())?;
     if a.follow {
         speeds.sort_by(|p, q| q.total_cmp(p));
-        speeds.dedup();
     }
+    // one run (and one run directory) per speed
+    let mut seen = Vec::with_capacity(speeds.len());
+    speeds.retain(|v| {
+        let new = !seen.contains(v);
+        seen.push(*v);
+        new
+    });
     let thr = a.threshold;
     let mut amp = Vec::with_capacity(speeds.len());
     let mut trend = Vec::with_capacity(speeds.len());
     let mut failed = Vec::new();
-    // --follow: the last run's final state and the steady rolling it deviates from
-    let mut previous: Option<(Vec<f64>, Vec<f64>)> = None;
+    // --follow: the last completed run's state (a stopped run leaves it for the next speed)
+    let mut previous: Option<FollowState> = None;
     let mut lowest_cycle = None;
-    let mut branch_alive = true;
+    // --follow: where the branch ended, and whether on a motion still decaying
+    let mut branch_end: Option<(f64, f64, bool)> = None;
     for &v in &speeds {
-        let dir = a.out.join(format!("run_{v}kmh"));
-        let mut o = run_overrides(a, setup, v, 0.0, a.duration, &[a.channel.as_str()]);
-        let start = match previous.take() {
-            Some((y_end, y_steady_old)) => {
-                o.push("parameters.kick=0".into());
-                let (_, y_steady) = setup.steady(v)?;
-                let y0: Vec<f64> = y_steady
-                    .iter()
-                    .zip(y_end.iter().zip(&y_steady_old))
-                    .map(|(s, (e, s_old))| s + (e - s_old))
-                    .collect();
-                Some((y0, y_steady))
-            }
-            None => None,
-        };
-        let mut model = setup.load(&o)?;
-        let steady_here = match start {
-            Some((y0, y_steady)) => {
-                model.y0 = y0;
-                model.scenario.static_equilibrium = false;
-                Some(y_steady)
-            }
-            None => None,
-        };
-        let opts = embers_framework::simulate::RunOptions {
-            out_dir: dir.clone(),
-            ..Default::default()
-        };
-        match embers_framework::simulate::run(&model, &opts) {
-            Ok((summary, rec)) => {
-                let (m, r) = last_window_max(&rec.t, channel_of(&rec, &a.channel)?, a.window);
+        match bifurcation_run(a, setup, v, previous.as_ref()) {
+            Ok((m, r, state)) => {
                 let m = 1e3 * m;
                 amp.push(m);
                 trend.push(r);
-                if a.follow {
+                if a.follow && branch_end.is_none() {
                     // a decaying motion ends the branch (an unknown trend does not)
-                    if branch_alive && m >= thr && !(r < SETTLED) {
+                    let decaying = r < SETTLED;
+                    if m >= thr && !decaying {
                         lowest_cycle = Some(v);
                     } else {
-                        branch_alive = false;
+                        branch_end = Some((v, r, m >= thr));
                     }
-                    let y_steady = match steady_here {
-                        Some(s) => s,
-                        None => setup.steady(v)?.1,
-                    };
-                    previous = Some((summary.final_state, y_steady));
                 }
+                previous = state;
             }
-            // a stopped run is reported and skipped; a followed branch starts again from a kick
+            // a stopped run is reported and skipped, everything else goes on
             Err(e) => {
                 amp.push(f64::NAN);
                 trend.push(f64::NAN);
@@ -644,23 +680,32 @@ fn bifurcation(a: &StabilityArgs, setup: &Setup) -> anyhow::Result<BifurcationRe
             }
         }
     }
-    let note = match (a.follow, lowest_cycle, branch_alive) {
+    let note = match (a.follow, lowest_cycle, branch_end) {
         (false, ..) => None,
         (true, None, _) => Some(format!(
-            "no settled limit cycle above {thr} mm at the highest speed: nothing to follow"
+            "no settled limit cycle above {thr} mm at the highest speed completed: nothing to \
+             follow"
         )),
-        (true, Some(v), true) => Some(format!(
+        (true, Some(v), None) => Some(format!(
             "the followed branch is still above {thr} mm (and not decaying) at the lowest speed \
              run ({v} km/h)"
         )),
-        (true, Some(_), false) => None,
+        (true, Some(_), Some((v, r, true))) => Some(format!(
+            "the followed branch ends at {v} km/h on a motion still decaying (trend {r:.3} < \
+             {SETTLED}): a longer --duration tells whether it settles on a smaller cycle"
+        )),
+        (true, Some(_), Some((_, _, false))) => None,
     };
     Ok(BifurcationResult {
         speed_kmh: speeds,
         amplitude_mm: amp,
         trend,
         failed,
-        lowest_cycle_kmh: if branch_alive { None } else { lowest_cycle },
+        lowest_cycle_kmh: if branch_end.is_some() {
+            lowest_cycle
+        } else {
+            None
+        },
         note,
     })
 }

@@ -145,6 +145,8 @@ fn generalized_alpha_dissipation() {
 /// by at most |F| h_sub ≤ |F| h/2 and the position at time T by at most |F| (h/2) T.
 struct ForceStep {
     force: f64,
+    /// the right-hand side refuses a state beyond this q (m)
+    refuse_beyond: f64,
 }
 
 impl embers_integrators::OdeSystem for ForceStep {
@@ -157,6 +159,12 @@ impl embers_integrators::OdeSystem for ForceStep {
         y: &[f64],
         f: &mut [f64],
     ) -> Result<(), embers_integrators::IntegratorError> {
+        if y[0] > self.refuse_beyond {
+            return Err(embers_integrators::IntegratorError::System(format!(
+                "{:.3} mm inside the layer",
+                y[0] * 1e3
+            )));
+        }
         f[0] = y[1];
         f[1] = if y[0] > 0.0 { self.force } else { 0.0 };
         Ok(())
@@ -187,7 +195,10 @@ fn generalized_alpha_crosses_a_force_step_in_sub_steps() {
         ..Settings::default()
     };
     // without sub-steps this start cannot be crossed: Newton flips between the two sides
-    let mut sys = ForceStep { force };
+    let mut sys = ForceStep {
+        force,
+        refuse_beyond: f64::INFINITY,
+    };
     let mut integ = GeneralizedAlpha::new(s);
     integ.init(&mut sys, 0.0, &[q0, v0]).unwrap();
     let t_end = 0.1; // s
@@ -210,56 +221,19 @@ fn generalized_alpha_crosses_a_force_step_in_sub_steps() {
     assert!(err < bound, "error {err:e} m above {bound:e} m");
 }
 
-/// A mass running into a thin repelling layer, q'' = F for −a < q < 0 (a potential step, like
-/// the ForceStep above), whose right-hand side refuses a state deeper than `a` (as the
-/// wheel–rail contact refuses a wheel deep inside its rail). The true motion turns at the depth
+/// A mass running into a thin repelling layer, q'' = −F for 0 < q < a (the ForceStep above as a
+/// potential step), whose right-hand side refuses a state deeper than a (as the wheel–rail
+/// contact refuses a wheel deep inside its rail). The true motion turns at the depth
 /// v0²/(2F) < a and leaves at −v0 (the layer is conservative). The first 1 ms step's predictor
 /// lands 0.8 mm deep and is refused; the step must be crossed in sub-steps instead of ending the
 /// run with the refusal.
-struct RefusingLayer {
-    force: f64,
-    depth_max: f64,
-}
-
-impl embers_integrators::OdeSystem for RefusingLayer {
-    fn dim(&self) -> usize {
-        2
-    }
-    fn rhs(
-        &mut self,
-        _t: f64,
-        y: &[f64],
-        f: &mut [f64],
-    ) -> Result<(), embers_integrators::IntegratorError> {
-        if y[0] < -self.depth_max {
-            return Err(embers_integrators::IntegratorError::System(format!(
-                "{:.3} mm inside the layer",
-                -y[0] * 1e3
-            )));
-        }
-        f[0] = y[1];
-        f[1] = if y[0] < 0.0 { self.force } else { 0.0 };
-        Ok(())
-    }
-    fn jacobian_sparsity(&self) -> embers_integrators::Sparsity {
-        embers_integrators::Sparsity::from_entries(2, [(0, 1), (1, 0)])
-    }
-    fn second_order(&self) -> Option<embers_integrators::SecondOrderLayout> {
-        Some(embers_integrators::SecondOrderLayout {
-            n_q: 1,
-            n_v: 1,
-            n_z: 0,
-        })
-    }
-}
-
 #[test]
 fn generalized_alpha_crosses_a_refused_iterate_in_sub_steps() {
-    let (force, v0, q0): (f64, f64, f64) = (2000.0, -1.0, 0.2e-3); // m/s², m/s, m
+    let (force, v0, q0): (f64, f64, f64) = (2000.0, 1.0, -0.2e-3); // m/s², m/s, m
     let depth = v0 * v0 / (2.0 * force); // m, closed-form turning depth: 0.25 mm
-    let mut sys = RefusingLayer {
-        force,
-        depth_max: 1.6 * depth,
+    let mut sys = ForceStep {
+        force: -force,
+        refuse_beyond: 1.6 * depth,
     };
     let s = Settings {
         h_fixed: 1e-3,
@@ -293,8 +267,8 @@ fn generalized_alpha_crosses_a_refused_iterate_in_sub_steps() {
         err < bound,
         "rebound velocity {v_out} m/s, {err:.3} m/s off -v0 (bound {bound})"
     );
-    // it has left the layer outwards and flies freely: q grows at the rebound velocity
-    assert!(v_out > 0.0 && ys[9][0] > 0.0, "not reflected: {:?}", ys[9]);
+    // it has left the layer the way it came and flies freely at the rebound velocity
+    assert!(v_out < 0.0 && ys[9][0] < 0.0, "not reflected: {:?}", ys[9]);
     let dq = ys[9][0] - ys[8][0];
     assert!(
         (dq - v_out * 1e-3).abs() < 1e-9,

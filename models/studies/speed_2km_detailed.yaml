@@ -3,7 +3,7 @@
 # 1e-6 / 1e-5), generalized-α at 1 ms; the start equilibrium comes from the cheap stages (the
 # detailed forces are too rough for its finite differences, docs/vehicle.md). One thread here;
 # `embers run` with the same overrides and `--threads 2` uses both cores (docs/performance.md).
-# Run:  embers study models/studies/speed_2km_detailed.yaml     (long: ≈ 45 min on one core)
+# Run:  embers study models/studies/speed_2km_detailed.yaml     (long: ≈ 45 min on one core before the FFT lengths of session 10, ≈ 24 min on two since)
 name: speed_2km_detailed
 output: speed_2km_detailed_out      # relative to this file
 models:                             # relative to this file

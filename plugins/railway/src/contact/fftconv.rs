@@ -1,6 +1,8 @@
 //! FFT-based discrete convolution of grid fields with Toeplitz influence kernels (the fast
-//! matrix–vector product of Polonsky & Keer 1999 / Liu, Wang & Liu 2000: zero-padding to
-//! 2nx × 2ny removes the periodic wrap-around).
+//! matrix–vector product of Polonsky & Keer 1999 / Liu, Wang & Liu 2000: zero-padding to at
+//! least (2nx − 1) × (2ny − 1) removes the periodic wrap-around). Each padded length is the
+//! smallest even 2^a·3^b·5^c at or above 2n − 1 ([`fft_len`]): a transform of a length with a
+//! large prime factor (2n = 46 = 2·23) costs several times one of a smooth length (48).
 //!
 //! The 2-D transforms are done as 1-D passes (x along the rows, then y along the columns of a
 //! column-major spectrum buffer) and skip what is known to be zero or not needed: only the ny
@@ -19,7 +21,26 @@ use super::influence::InfluenceCoefficients;
 type C64 = Complex<f64>;
 const ZERO: C64 = Complex { re: 0.0, im: 0.0 };
 
-/// Zero-padded 2-D FFT engine for one grid shape (nx × ny data, 2nx × 2ny transform).
+/// The padded transform length for n data points along one axis: the smallest even
+/// 2^a·3^b·5^c ≥ 2n − 1 (a Toeplitz kernel spans the offsets −(n − 1)…n − 1).
+pub(crate) fn fft_len(n: usize) -> usize {
+    let smooth = |mut m: usize| {
+        for p in [2, 3, 5] {
+            while m % p == 0 {
+                m /= p;
+            }
+        }
+        m == 1
+    };
+    let mut m = (2 * n).saturating_sub(1).max(2);
+    while m % 2 != 0 || !smooth(m) {
+        m += 1;
+    }
+    m
+}
+
+/// Zero-padded 2-D FFT engine for one grid shape (nx × ny data, px × py transform,
+/// p = [`fft_len`]`(n)`).
 pub(crate) struct Fft2 {
     nx: usize,
     ny: usize,
@@ -37,7 +58,7 @@ pub(crate) struct Fft2 {
 
 impl Fft2 {
     pub(crate) fn new(nx: usize, ny: usize) -> Self {
-        let (px, py) = (2 * nx, 2 * ny);
+        let (px, py) = (fft_len(nx), fft_len(ny));
         let mut planner = FftPlanner::new();
         let fwd_x = planner.plan_fft_forward(px);
         let inv_x = planner.plan_fft_inverse(px);
@@ -275,9 +296,45 @@ mod tests {
 
     /// The FFT products equal the dense Toeplitz products (odd and even row counts,
     /// non-symmetric kernels).
+    /// Smallest even 5-smooth length ≥ 2n − 1.
+    #[test]
+    fn padded_lengths_are_smooth_and_long_enough() {
+        let expect = [
+            (1, 2),
+            (2, 4),
+            (3, 6),
+            (13, 30),
+            (23, 48),
+            (24, 48),
+            (31, 64),
+            (40, 80),
+        ];
+        for (n, m) in expect {
+            assert_eq!(fft_len(n), m, "n = {n}");
+        }
+        for n in 1..200 {
+            let m = fft_len(n);
+            assert!(
+                m >= 2 * n - 1 && m % 2 == 0 && m <= 2 * n + 2 * n / 4 + 2,
+                "{n} -> {m}"
+            );
+        }
+    }
+
+    /// The FFT products equal the dense Toeplitz products (odd and even row counts,
+    /// non-symmetric kernels; padded lengths equal to 2n, e.g. n = 6 → 12, and above it,
+    /// n = 13 → 30, n = 23 → 48).
     #[test]
     fn fft_products_match_dense() {
-        for (nx, ny) in [(5usize, 4usize), (6, 7), (1, 3), (4, 1)] {
+        for (nx, ny) in [
+            (5usize, 4usize),
+            (6, 7),
+            (1, 3),
+            (4, 1),
+            (13, 23),
+            (23, 17),
+            (16, 9),
+        ] {
             let kxx =
                 |ox: isize, oy: isize| 1.0 / (1.0 + (ox - 1).abs() as f64 + 2.0 * (oy * oy) as f64);
             let kyy =

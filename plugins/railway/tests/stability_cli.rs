@@ -527,46 +527,53 @@ fn follow_starts_each_run_from_the_previous_final_state() {
     assert!((start - end).abs() < 1e-9, "{start} vs {end}");
 }
 
+/// Arguments for the shipped coach 60E1 1:40/1435 with geometry tables: `extra`, `--out`.
+fn coach_args(extra: &[&str], out: &std::path::Path) -> StabilityArgs {
+    let model = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../models/coach/coach_60E1_1to40_1435.yaml")
+        .display()
+        .to_string();
+    let mut argv: Vec<String> = vec![model];
+    argv.extend(extra.iter().map(|s| s.to_string()));
+    argv.extend(["--out".to_string(), out.display().to_string()]);
+    for n in 1..=4 {
+        argv.extend([
+            "--set".to_string(),
+            format!("forces.contact_ws{n}.geometry=table"),
+        ]);
+    }
+    args(&argv.iter().map(String::as_str).collect::<Vec<_>>())
+}
+
 /// The shipped coach decelerates with its frame in a ramp (gravity g_x = accel and the wheelsets'
 /// brake torques of models/coach/make_models.py): wheelset 1's own speed at the end of a short
 /// ramp is the end speed. Before the fix the coach coasted on at the start speed.
 #[test]
 fn coach_follows_its_decelerating_frame() {
-    let model = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../models/coach/coach_60E1_1to40_1435.yaml")
-        .display()
-        .to_string();
-    let out = tmp("coach_ramp");
-    let mut argv = vec![
-        model.as_str(),
-        "--method",
-        "ramp",
-        "--from",
-        "250",
-        "--to",
-        "200",
-        "--decel",
-        "5",
-        "--kick",
-        "0",
-        "--out",
-        out.to_str().unwrap(),
-        "--set",
-        "integrator.method=generalized_alpha",
-        "--set",
-        "integrator.h_fixed=1.0e-3",
-        "--set",
-        "integrator.rtol=0.1",
-        "--set",
-        "integrator.atol=1.0e-4",
-    ];
-    let tables: Vec<String> = (1..=4)
-        .map(|n| format!("forces.contact_ws{n}.geometry=table"))
-        .collect();
-    for t in &tables {
-        argv.extend(["--set", t.as_str()]);
-    }
-    let StabilityResult::Ramp(r) = compute(&args(&argv)).unwrap() else {
+    let a = coach_args(
+        &[
+            "--method",
+            "ramp",
+            "--from",
+            "250",
+            "--to",
+            "200",
+            "--decel",
+            "5",
+            "--kick",
+            "0",
+            "--set",
+            "integrator.method=generalized_alpha",
+            "--set",
+            "integrator.h_fixed=1.0e-3",
+            "--set",
+            "integrator.rtol=0.1",
+            "--set",
+            "integrator.atol=1.0e-4",
+        ],
+        &tmp("coach_ramp"),
+    );
+    let StabilityResult::Ramp(r) = compute(&a).unwrap() else {
         panic!("not a ramp result")
     };
     let v_end = *r.speed_kmh.last().unwrap();
@@ -584,25 +591,8 @@ fn coach_follows_its_decelerating_frame() {
 #[test]
 #[ignore]
 fn coach_ramp_and_path_following_agree() {
-    let model = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../models/coach/coach_60E1_1to40_1435.yaml")
-        .display()
-        .to_string();
-    let tables: Vec<String> = (1..=4)
-        .map(|n| format!("forces.contact_ws{n}.geometry=table"))
-        .collect();
-    let with_tables = |mut v: Vec<&'static str>, out: &PathBuf| -> StabilityArgs {
-        let out = out.to_str().unwrap().to_string();
-        let mut argv: Vec<String> = vec![model.clone()];
-        argv.extend(v.drain(..).map(String::from));
-        argv.extend(["--out".to_string(), out]);
-        for t in &tables {
-            argv.extend(["--set".to_string(), t.clone()]);
-        }
-        args(&argv.iter().map(String::as_str).collect::<Vec<_>>())
-    };
-    let ramp = with_tables(
-        vec![
+    let ramp = coach_args(
+        &[
             "--method", "ramp", "--from", "300", "--to", "240", "--decel", "0.5",
         ],
         &tmp("coach_ramp_300"),
@@ -616,8 +606,8 @@ fn coach_ramp_and_path_following_agree() {
         .zip(&r.y_mm)
         .filter(|(v, _)| (270.0..=280.0).contains(*v))
         .fold(0.0f64, |m, (_, y)| m.max(y.abs()));
-    let follow = with_tables(
-        vec![
+    let follow = coach_args(
+        &[
             "--method",
             "bifurcation",
             "--follow",

@@ -489,7 +489,10 @@ fn ramp(a: &StabilityArgs, setup: &Setup) -> anyhow::Result<RampResult> {
     let (_, rec) = embers_framework::simulate::run(&model, &opts)
         .map_err(|e| anyhow::anyhow!("run in '{}': {e}", dir.display()))?;
     let (t, y) = (&rec.t, channel_of(&rec, &a.channel)?);
-    // the x velocity is in the moving frame only for a body jointed to a frame (not to a bogie)
+    // the speed of the body itself: the frame's plus its own longitudinal velocity in the frame,
+    // which it is only for a body jointed to a moving frame (not to a bogie). A vehicle that only
+    // rolls on its wheels is not slowed down by the frame: without a force that decelerates it,
+    // e.g. `gravity` with g_x = accel, it coasts on at the start speed.
     let on_frame = |c: &str| {
         let body = c.split_once(".v.").map_or(c, |(b, _)| b);
         model.bodies.iter().any(|b| {
@@ -497,24 +500,22 @@ fn ramp(a: &StabilityArgs, setup: &Setup) -> anyhow::Result<RampResult> {
                 && matches!(b.joint.parent, embers_framework::model::Owner::Frame(k) if k > 0)
         })
     };
-    let vx_channel = vx_channel.filter(|c| on_frame(c));
-    // the speed of the body itself: the frame's plus its own longitudinal velocity in the frame
-    // (a vehicle that only rolls on its wheels is not slowed down by the frame: without a force
-    // that decelerates it, e.g. `gravity` with g_x = accel, it coasts on at the start speed)
-    let vx: Option<&[f64]> = vx_channel.as_deref().and_then(|c| channel_of(&rec, c).ok());
+    let vx: Option<(&str, &[f64])> = vx_channel
+        .as_deref()
+        .filter(|c| on_frame(c))
+        .and_then(|c| Some((c, channel_of(&rec, c).ok()?)));
     let speed: Vec<f64> = t
         .iter()
         .enumerate()
-        .map(|(i, t)| from - 3.6 * a.decel * t + vx.map_or(0.0, |v| 3.6 * v[i]))
+        .map(|(i, t)| from - 3.6 * a.decel * t + vx.map_or(0.0, |(_, v)| 3.6 * v[i]))
         .collect();
-    if let (Some(&v_end), Some(c)) = (speed.last(), vx_channel.as_deref().filter(|_| vx.is_some()))
-    {
+    if let (Some(&v_end), Some((c, _))) = (speed.last(), vx) {
         if v_end - to > 0.25 * (from - to) {
             anyhow::bail!(
                 "the vehicle did not follow its decelerating frame: with `{c}` it runs at \
-                 {v_end:.1} km/h at the end of the ramp to {to} km/h. Its longitudinal motion has nothing that slows \
-                 it down; apply the deceleration to the bodies, e.g. a `gravity` element with \
-                 g = [accel, 0, -g] (as in models/coach/)"
+                 {v_end:.1} km/h at the end of the ramp to {to} km/h. Its longitudinal motion has \
+                 nothing that slows it down; apply the deceleration to the bodies, e.g. a \
+                 `gravity` element with g = [accel, 0, -g] (as in models/coach/)"
             );
         }
     }

@@ -17,6 +17,7 @@ pub mod axisymmetric;
 pub mod eigen;
 pub mod mesh;
 pub mod modal;
+pub mod periodic;
 pub mod plot;
 pub mod prestress;
 pub mod prismatic;

@@ -15,7 +15,8 @@ use std::path::PathBuf;
 /// Arguments of `embers modes`.
 #[derive(Debug, clap::Args)]
 pub struct ModesArgs {
-    /// Body: `wheelset` (920 mm coach wheelset, S1002 rims), `60E1` or `60E2` (rails).
+    /// Body: `wheelset` (920 mm coach wheelset, S1002 rims), `60E1` or `60E2` (rails), or
+    /// `track` (the elastic track: two rails on sleepers; its modes and receptances).
     pub body: String,
     /// Wheelset: circumferential harmonics k.
     #[arg(long, value_delimiter = ',', default_value = "0,1,2,3")]
@@ -41,6 +42,27 @@ pub struct ModesArgs {
     /// Do not write PNG pictures.
     #[arg(long)]
     pub no_plots: bool,
+    /// Track: rail section, 60E1 or 60E2.
+    #[arg(long, default_value = "60E1")]
+    pub rail: String,
+    /// Track: rail inclination (1:40, 1:20, 0).
+    #[arg(long, default_value = "0")]
+    pub inclination: String,
+    /// Track: number of sleepers (the section is sleepers × spacing long).
+    #[arg(long, default_value_t = 64)]
+    pub sleepers: usize,
+    /// Track: sleeper spacing [m].
+    #[arg(long, default_value_t = 0.6)]
+    pub spacing: f64,
+    /// Track: cut-off of the track's own modes [Hz].
+    #[arg(long, default_value_t = 1500.0)]
+    pub cutoff: f64,
+    /// Track: cut-off of the rail ring basis [Hz].
+    #[arg(long, default_value_t = 3000.0)]
+    pub rail_cutoff: f64,
+    /// Track: receptance band [Hz], as f0,f1.
+    #[arg(long, value_delimiter = ',', default_value = "20,3000")]
+    pub band: Vec<f64>,
 }
 
 /// Wheelset modes: half model, harmonics `harmonics`, `n` modes per harmonic and symmetry.
@@ -128,10 +150,16 @@ pub fn rail_modes(
 
 /// Run `embers modes`.
 pub fn run_modes(a: &ModesArgs) -> anyhow::Result<()> {
+    if a.body.eq_ignore_ascii_case("track") {
+        return run_track(a);
+    }
     let mat = Material::steel();
     let is_wheelset = a.body.eq_ignore_ascii_case("wheelset");
     if !is_wheelset && a.body != "60E1" && a.body != "60E2" {
-        anyhow::bail!("unknown body '{}': use wheelset, 60E1 or 60E2", a.body);
+        anyhow::bail!(
+            "unknown body '{}': use wheelset, 60E1, 60E2 or track",
+            a.body
+        );
     }
     let h = a.h.unwrap_or(if is_wheelset { 0.02 } else { 0.005 });
     let key = format!(
@@ -251,6 +279,36 @@ pub fn run_modes(a: &ModesArgs) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// `embers modes track`: the elastic track with the command line's parameters.
+fn run_track(a: &ModesArgs) -> anyhow::Result<()> {
+    use crate::track::elastic::TrackParams;
+    let inclination = crate::geometry::track::parse_inclination(&a.inclination)
+        .map_err(|e| anyhow::anyhow!("--inclination: {e}"))?;
+    let [f0, f1] = a.band[..] else {
+        anyhow::bail!("--band takes two frequencies f0,f1 [Hz], got {:?}", a.band);
+    };
+    if !(f0 > 0.0 && f1 > f0 && f1.is_finite()) {
+        anyhow::bail!("--band {f0},{f1}: need 0 < f0 < f1 [Hz]");
+    }
+    let params = TrackParams {
+        rail: a.rail.clone(),
+        inclination,
+        sleepers: a.sleepers,
+        spacing: a.spacing,
+        cutoff_hz: a.cutoff,
+        rail_cutoff_hz: a.rail_cutoff,
+        mesh_size: a.h.unwrap_or(TrackParams::default().mesh_size),
+        ..Default::default()
+    };
+    crate::track::receptance::run(&crate::track::receptance::TrackModesArgs {
+        params,
+        out: a.out.clone(),
+        band: (f0, f1),
+        json: a.json,
+        no_plots: a.no_plots,
+    })
 }
 
 #[cfg(test)]

@@ -2,7 +2,9 @@
 //! and the rail offsets they impose at the wheel–rail contact (DESIGN.md §5, "Track").
 
 pub mod cli;
+pub mod elastic;
 pub mod irregularity;
+pub mod receptance;
 
 use crate::geometry::RailPose;
 

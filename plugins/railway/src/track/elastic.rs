@@ -1,0 +1,781 @@
+//! The elastic track: two rails as semi-analytic FE rings (the periodic modal basis of
+//! `embers_framework::fem::periodic`, cross-section deformation included) on N rigid sleepers
+//! (6 DoF each) through rail pads, the sleepers on ballast to rigid ground — the track of the
+//! seed model (Kaiser 2024, after Ripke 1995: 64 sleepers per track section, identical
+//! boundary conditions at both ends, pads and ballast as linear spring–dampers; docs/track.md).
+//!
+//! The track is linear, so it is assembled once (mass, stiffness and damping in the rail ring
+//! coordinates and the sleeper coordinates) and replaced by its own eigenmodes up to a cut-off,
+//! with modal damping ζ_m = φ_mᵀ C φ_m / (2 ω_m) (the diagonal of the damping projected onto
+//! the undamped modes; Caughey & O'Kelly 1965, J. Appl. Mech. 32, for when the off-diagonal
+//! terms may be dropped; checked here against the full damped system, docs/track.md).
+//!
+//! Frames: track x along the track, y to the left, z up (as `crate::geometry`). Each rail has
+//! its own frame (x, y_r, z_r) with its origin at the top of the crown on the rail centreline,
+//! turned about x by the inclination so that the head leans towards the track centre
+//! (R_x(+α) for the left rail, R_x(−α) for the right). The section mesh of
+//! `crate::structure::rail` is in (y_r, z_r); its nodal components (V, W, U) are (y_r, z_r, x).
+//! Sleepers lie at x_k = (k + ½)a, so x = 0 is mid-span.
+//!
+//! Pads: per rail seat, springs and dampers in the rail frame (lateral y_r, normal z_r,
+//! longitudinal x) between the nodes of the rail's foot bottom — weighted by their share of
+//! the foot width, so a vertical pad also resists the rail's roll — and the coincident points
+//! of the sleeper. Ballast: one six-component spring–damper per sleeper at the centre of its
+//! base, translations 2 × the per-seat values, roll and yaw from the two rail seats' vertical
+//! and longitudinal springs at ±s/2, pitch from the vertical stiffness spread over the sleeper
+//! width b (2 k_z b²/12).
+
+use crate::structure::rail::rail_mesh;
+use embers_framework::fem::mesh::Mesh;
+use embers_framework::fem::periodic::{PeriodicPrismatic, RingOptions};
+use embers_framework::fem::{FemError, Material};
+use faer::linalg::solvers::Solve;
+use faer::{c64, Mat, Side};
+use std::f64::consts::PI;
+
+/// Errors of the elastic track; messages name the parameter.
+#[derive(Debug, thiserror::Error)]
+pub enum TrackError {
+    /// a parameter out of its physical or supported range
+    #[error("elastic track: {0}")]
+    Parameter(String),
+    /// the FE of the rail section or an eigen-solution failed
+    #[error("elastic track: {0}")]
+    Fem(#[from] FemError),
+}
+
+/// Spring–damper values in three directions of a frame.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Directional {
+    /// lateral (y) [N/m] or [N s/m]
+    pub lateral: f64,
+    /// vertical (z; for a pad: normal to the rail seat) [N/m] or [N s/m]
+    pub vertical: f64,
+    /// longitudinal (x) [N/m] or [N s/m]
+    pub longitudinal: f64,
+}
+
+impl Directional {
+    fn check(&self, what: &str) -> Result<(), TrackError> {
+        for (n, v) in [
+            ("lateral", self.lateral),
+            ("vertical", self.vertical),
+            ("longitudinal", self.longitudinal),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(TrackError::Parameter(format!(
+                    "{what}.{n} = {v} must be finite and not negative"
+                )));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Parameters of one track section (SI units).
+///
+/// Defaults: rail 60E1 upright... see [`TrackParams::default`] for values and sources.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrackParams {
+    /// rail section: "60E1" or "60E2"
+    pub rail: String,
+    /// rail inclination [rad] (head towards the track centre; atan(1/40) for 1:40)
+    pub inclination: f64,
+    /// lateral distance between the two rail centrelines [m]
+    pub rail_spacing: f64,
+    /// number of sleepers N [-]; the section is N·a long
+    pub sleepers: usize,
+    /// sleeper spacing a [m]
+    pub spacing: f64,
+    /// pad stiffness per rail seat, in the rail frame [N/m]
+    pub pad_stiffness: Directional,
+    /// pad damping per rail seat, in the rail frame [N s/m]
+    pub pad_damping: Directional,
+    /// sleeper mass [kg]
+    pub sleeper_mass: f64,
+    /// sleeper inertia about its centre of mass: [roll (x), pitch (y), yaw (z)] [kg m²]
+    pub sleeper_inertia: [f64; 3],
+    /// sleeper height [m] (its centre lies half of it below the rail seats)
+    pub sleeper_height: f64,
+    /// sleeper width along the track [m] (for the ballast's pitch stiffness)
+    pub sleeper_width: f64,
+    /// ballast stiffness per rail seat, track frame [N/m]
+    pub ballast_stiffness: Directional,
+    /// ballast damping per rail seat, track frame [N s/m]
+    pub ballast_damping: Directional,
+    /// rail steel
+    pub material: Material,
+    /// target element size of the rail section mesh [m]
+    pub mesh_size: f64,
+    /// cut-off of the rail ring basis [Hz] (should lie well above `cutoff_hz`)
+    pub rail_cutoff_hz: f64,
+    /// cut-off of the track's own modes [Hz]
+    pub cutoff_hz: f64,
+}
+
+impl Default for TrackParams {
+    /// Ballasted track with 60E1 rails (models/track/SOURCE.md):
+    /// * pads and ballast: the Zhai, Wang & Lin 2004 row of
+    ///   `models/track/track_parameters_ballasted.csv` (J. Sound Vib. 270): pad 6.5e7 N/m,
+    ///   7.5e4 N s/m vertical; ballast 1.3775e8 N/m in series with the subgrade 7.75e7 N/m
+    ///   (4.96e7 N/m per rail seat; the ballast mass of that model is not represented),
+    ///   ballast damping 5.88e4 N s/m;
+    /// * assumed (no value in the sources): pad lateral and longitudinal stiffness and damping
+    ///   0.3 × the vertical ones (an elastomer pad is several times softer in shear than in
+    ///   compression); ballast lateral and longitudinal 0.5 × vertical;
+    /// * sleeper: 2 × the half-sleeper mass 125.5 kg of the same row = 251 kg; inertia of a
+    ///   2.6 × 0.26 × 0.2 m box of that mass (a B70-like monoblock);
+    /// * 64 sleepers at 0.6 m (the seed model), rails 1.507 m apart (1435 mm gauge + the 72 mm
+    ///   head width of 60E1), upright.
+    fn default() -> Self {
+        let m = 251.0;
+        let (l, b, h): (f64, f64, f64) = (2.6, 0.26, 0.2);
+        TrackParams {
+            rail: "60E1".into(),
+            inclination: 0.0,
+            rail_spacing: 1.507,
+            sleepers: 64,
+            spacing: 0.6,
+            pad_stiffness: Directional {
+                lateral: 0.3 * 6.5e7,
+                vertical: 6.5e7,
+                longitudinal: 0.3 * 6.5e7,
+            },
+            pad_damping: Directional {
+                lateral: 0.3 * 7.5e4,
+                vertical: 7.5e4,
+                longitudinal: 0.3 * 7.5e4,
+            },
+            sleeper_mass: m,
+            sleeper_inertia: [
+                m * (l * l + h * h) / 12.0,
+                m * (b * b + h * h) / 12.0,
+                m * (l * l + b * b) / 12.0,
+            ],
+            sleeper_height: h,
+            sleeper_width: b,
+            ballast_stiffness: {
+                let kz = 1.0 / (1.0 / 1.3775e8 + 1.0 / 7.75e7);
+                Directional {
+                    lateral: 0.5 * kz,
+                    vertical: kz,
+                    longitudinal: 0.5 * kz,
+                }
+            },
+            ballast_damping: Directional {
+                lateral: 0.5 * 5.88e4,
+                vertical: 5.88e4,
+                longitudinal: 0.5 * 5.88e4,
+            },
+            material: Material::steel(),
+            mesh_size: 0.006,
+            rail_cutoff_hz: 3000.0,
+            cutoff_hz: 1500.0,
+        }
+    }
+}
+
+impl TrackParams {
+    /// Check every parameter's range; the message names it.
+    pub fn validate(&self) -> Result<(), TrackError> {
+        let pos = |name: &str, v: f64| -> Result<(), TrackError> {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(TrackError::Parameter(format!(
+                    "{name} = {v} must be positive and finite"
+                )))
+            }
+        };
+        if self.rail != "60E1" && self.rail != "60E2" {
+            return Err(TrackError::Parameter(format!(
+                "rail '{}': 60E1 and 60E2 have section data",
+                self.rail
+            )));
+        }
+        if !(self.inclination.is_finite() && self.inclination.abs() < 0.2) {
+            return Err(TrackError::Parameter(format!(
+                "inclination = {} rad outside (−0.2, 0.2)",
+                self.inclination
+            )));
+        }
+        if self.sleepers < 2 {
+            return Err(TrackError::Parameter(format!(
+                "sleepers = {}: at least 2",
+                self.sleepers
+            )));
+        }
+        pos("rail_spacing", self.rail_spacing)?;
+        pos("spacing", self.spacing)?;
+        pos("sleeper_mass", self.sleeper_mass)?;
+        for (i, v) in self.sleeper_inertia.iter().enumerate() {
+            pos(
+                [
+                    "sleeper_inertia.roll",
+                    "sleeper_inertia.pitch",
+                    "sleeper_inertia.yaw",
+                ][i],
+                *v,
+            )?;
+        }
+        pos("sleeper_height", self.sleeper_height)?;
+        pos("sleeper_width", self.sleeper_width)?;
+        pos("mesh_size", self.mesh_size)?;
+        pos("rail_cutoff_hz", self.rail_cutoff_hz)?;
+        pos("cutoff_hz", self.cutoff_hz)?;
+        self.pad_stiffness.check("pad_stiffness")?;
+        self.pad_damping.check("pad_damping")?;
+        self.ballast_stiffness.check("ballast_stiffness")?;
+        self.ballast_damping.check("ballast_damping")?;
+        pos("pad_stiffness.vertical", self.pad_stiffness.vertical)?;
+        pos(
+            "ballast_stiffness.vertical",
+            self.ballast_stiffness.vertical,
+        )?;
+        if self.rail_cutoff_hz < self.cutoff_hz {
+            return Err(TrackError::Parameter(format!(
+                "rail_cutoff_hz = {} Hz lies below the track cut-off {} Hz: the rail basis must reach beyond the track modes kept",
+                self.rail_cutoff_hz, self.cutoff_hz
+            )));
+        }
+        self.material.check()?;
+        Ok(())
+    }
+
+    /// Length of the section N·a [m].
+    pub fn length(&self) -> f64 {
+        self.sleepers as f64 * self.spacing
+    }
+}
+
+/// Which rail: 0 = left (y > 0), 1 = right.
+pub type Side2 = usize;
+
+/// A node of the foot bottom with its share of the foot width.
+#[derive(Debug, Clone, Copy)]
+struct FootNode {
+    node: usize,
+    weight: f64,
+    /// rail-frame section coordinates (y_r, z_r) [m]
+    yz: [f64; 2],
+}
+
+/// Assembled track matrices in the rail-ring and sleeper coordinates: q = [left rail ring
+/// coordinates, right rail ring coordinates, sleeper k: (x, y, z, roll, pitch, yaw) of its
+/// centre of mass].
+#[derive(Debug, Clone)]
+pub struct TrackMatrices {
+    /// mass (diagonal) [kg, kg m²]
+    pub mass: Vec<f64>,
+    /// stiffness [N/m]
+    pub stiffness: Mat<f64>,
+    /// damping [N s/m]
+    pub damping: Mat<f64>,
+}
+
+/// The elastic track: rail basis, assembled matrices and the track's own modes.
+#[derive(Debug, Clone)]
+pub struct ElasticTrack {
+    /// parameters
+    pub params: TrackParams,
+    /// ring basis of one rail (the same for both)
+    pub rail: PeriodicPrismatic,
+    /// matrices in the physical coordinates
+    pub matrices: TrackMatrices,
+    /// track natural frequencies ω_m [rad/s], ascending, up to the cut-off
+    pub omega: Vec<f64>,
+    /// modal damping ratios ζ_m = (ΦᵀCΦ)_mm / 2ω_m [-]
+    pub zeta: Vec<f64>,
+    /// the damping projected onto the modes, ΦᵀCΦ [1/s] (not diagonal: pad and ballast damping
+    /// is local, and the diagonal alone misses the receptance by up to 2× near the
+    /// pinned–pinned frequency, docs/track.md)
+    pub modal_damping: Mat<f64>,
+    /// mass-normalised track modes (columns) in the physical coordinates
+    pub modes: Mat<f64>,
+    foot: Vec<FootNode>,
+}
+
+/// Where a load acts or a response is read: a rail section node at a position along the track.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RailPoint {
+    /// 0 = left rail, 1 = right
+    pub side: Side2,
+    /// position along the track section [m]
+    pub x: f64,
+    /// node of the rail section mesh
+    pub node: usize,
+    /// unit direction in the track frame (x, y, z)
+    pub direction: [f64; 3],
+}
+
+impl ElasticTrack {
+    /// Number of ring coordinates of one rail.
+    pub fn rail_coordinates(&self) -> usize {
+        self.rail.len()
+    }
+
+    /// Number of physical coordinates.
+    pub fn coordinates(&self) -> usize {
+        self.matrices.mass.len()
+    }
+
+    /// Build: mesh the rail, build its ring basis, assemble and solve the track.
+    pub fn new(params: TrackParams) -> Result<Self, TrackError> {
+        params.validate()?;
+        let mesh = rail_mesh(&params.rail, params.mesh_size)?;
+        let foot = foot_nodes(&mesh)?;
+        let rail = PeriodicPrismatic::new(
+            mesh,
+            params.material,
+            params.length(),
+            RingOptions {
+                cutoff_hz: params.rail_cutoff_hz,
+                ..Default::default()
+            },
+        )?;
+        let matrices = assemble_track(&params, &rail, &foot);
+        let (omega, modes) = track_modes(&matrices, params.cutoff_hz)?;
+        let modal_damping = modes.transpose() * (&matrices.damping * &modes);
+        let zeta = (0..omega.len())
+            .map(|m| modal_damping[(m, m)] / (2.0 * omega[m]))
+            .collect();
+        Ok(ElasticTrack {
+            params,
+            rail,
+            matrices,
+            omega,
+            zeta,
+            modal_damping,
+            modes,
+            foot,
+        })
+    }
+
+    /// Rotation of rail `side` (rail frame → track frame), as a 3×3 matrix on (x, y, z).
+    pub fn rail_rotation(&self, side: Side2) -> [[f64; 3]; 3] {
+        rail_rotation(&self.params, side)
+    }
+
+    /// Track-frame position of the rail frame's origin (top of the crown) of rail `side` [m]
+    /// (y, z).
+    pub fn rail_origin(&self, side: Side2) -> [f64; 2] {
+        [sigma(side) * 0.5 * self.params.rail_spacing, 0.0]
+    }
+
+    /// Generalized force vector (physical coordinates) of a unit force at `p` [N per N].
+    pub fn load_vector(&self, p: &RailPoint) -> Vec<f64> {
+        let n = self.coordinates();
+        let mut f = vec![0.0; n];
+        let r = self.rail_rotation(p.side);
+        // direction in the rail frame: (x, y_r, z_r) = Rᵀ d
+        let d = [
+            r[0][0] * p.direction[0] + r[1][0] * p.direction[1] + r[2][0] * p.direction[2],
+            r[0][1] * p.direction[0] + r[1][1] * p.direction[1] + r[2][1] * p.direction[2],
+            r[0][2] * p.direction[0] + r[1][2] * p.direction[1] + r[2][2] * p.direction[2],
+        ];
+        let off = p.side * self.rail.len();
+        for k in 0..self.rail.len() {
+            let s = self.rail.node_shape(k, p.x, p.node); // (y_r, z_r, x)
+            f[off + k] = s[0] * d[1] + s[1] * d[2] + s[2] * d[0];
+        }
+        f
+    }
+
+    /// Nearest section node to (y_r, z_r) [m] in the rail frame.
+    pub fn nearest_node(&self, yz: [f64; 2]) -> usize {
+        let mut best = (f64::INFINITY, 0);
+        for (i, p) in self.rail.mesh.nodes.iter().enumerate() {
+            let d = (p[0] - yz[0]).powi(2) + (p[1] - yz[1]).powi(2);
+            if d < best.0 {
+                best = (d, i);
+            }
+        }
+        best.1
+    }
+
+    /// Modal participations φ_mᵀ f of unit forces at `loads` together [1/√kg].
+    pub fn participation(&self, loads: &[RailPoint]) -> Vec<f64> {
+        let mut f = vec![0.0; self.coordinates()];
+        for l in loads {
+            for (a, b) in f.iter_mut().zip(self.load_vector(l)) {
+                *a += b;
+            }
+        }
+        (0..self.omega.len())
+            .map(|m| {
+                let phi = self.modes.col(m);
+                (0..f.len()).map(|i| phi[i] * f[i]).sum()
+            })
+            .collect()
+    }
+
+    /// Receptance [m/N] from a unit harmonic force at `load` to the displacement at
+    /// `response` along its direction, at frequencies `freqs_hz`, from the track modes with
+    /// the full projected damping ΦᵀCΦ (what the time integration uses).
+    pub fn receptance(&self, load: &RailPoint, response: &RailPoint, freqs_hz: &[f64]) -> Vec<c64> {
+        self.receptance_of(std::slice::from_ref(load), response, freqs_hz)
+    }
+
+    /// [`Self::receptance`] for unit forces at several points at once (in phase).
+    pub fn receptance_of(
+        &self,
+        loads: &[RailPoint],
+        response: &RailPoint,
+        freqs_hz: &[f64],
+    ) -> Vec<c64> {
+        let (pl, pr) = (
+            self.participation(loads),
+            self.participation(std::slice::from_ref(response)),
+        );
+        let nm = self.omega.len();
+        freqs_hz
+            .iter()
+            .map(|&f| {
+                let w = 2.0 * PI * f;
+                let a = Mat::<c64>::from_fn(nm, nm, |i, j| {
+                    let k = if i == j {
+                        self.omega[i] * self.omega[i] - w * w
+                    } else {
+                        0.0
+                    };
+                    c64::new(k, w * self.modal_damping[(i, j)])
+                });
+                let b = Mat::<c64>::from_fn(nm, 1, |i, _| c64::new(pl[i], 0.0));
+                let x = a.partial_piv_lu().solve(&b);
+                (0..nm).map(|i| x[(i, 0)] * pr[i]).sum()
+            })
+            .collect()
+    }
+
+    /// The receptance with the diagonal modal damping ζ_m only (for comparison; docs/track.md).
+    pub fn receptance_diagonal(
+        &self,
+        load: &RailPoint,
+        response: &RailPoint,
+        freqs_hz: &[f64],
+    ) -> Vec<c64> {
+        let (pl, pr) = (
+            self.participation(std::slice::from_ref(load)),
+            self.participation(std::slice::from_ref(response)),
+        );
+        let nm = self.omega.len();
+        freqs_hz
+            .iter()
+            .map(|&f| {
+                let w = 2.0 * PI * f;
+                let mut h = c64::new(0.0, 0.0);
+                for m in 0..nm {
+                    let den = c64::new(
+                        self.omega[m] * self.omega[m] - w * w,
+                        2.0 * self.zeta[m] * self.omega[m] * w,
+                    );
+                    h += c64::new(pl[m] * pr[m], 0.0) / den;
+                }
+                h
+            })
+            .collect()
+    }
+
+    /// The same receptance from the full damped system in the physical coordinates
+    /// ((K + iωC − ω²M) q = f, no modal truncation of the track, no damping approximation).
+    pub fn receptance_full(
+        &self,
+        load: &RailPoint,
+        response: &RailPoint,
+        freqs_hz: &[f64],
+    ) -> Vec<c64> {
+        let fl = self.load_vector(load);
+        let fr = self.load_vector(response);
+        let n = fl.len();
+        let (k, c, m) = (
+            &self.matrices.stiffness,
+            &self.matrices.damping,
+            &self.matrices.mass,
+        );
+        freqs_hz
+            .iter()
+            .map(|&f| {
+                let w = 2.0 * PI * f;
+                let a = Mat::<c64>::from_fn(n, n, |i, j| {
+                    let mm = if i == j { m[i] } else { 0.0 };
+                    c64::new(k[(i, j)] - w * w * mm, w * c[(i, j)])
+                });
+                let b = Mat::<c64>::from_fn(n, 1, |i, _| c64::new(fl[i], 0.0));
+                let x = a.partial_piv_lu().solve(&b);
+                let mut h = c64::new(0.0, 0.0);
+                for i in 0..n {
+                    h += x[(i, 0)] * fr[i];
+                }
+                h
+            })
+            .collect()
+    }
+
+    /// Static displacement [m] at `response` under a unit force at each of `loads` [N] (from
+    /// the stiffness in the physical coordinates, no truncation).
+    pub fn static_deflection(
+        &self,
+        loads: &[RailPoint],
+        response: &RailPoint,
+    ) -> Result<f64, TrackError> {
+        let n = self.coordinates();
+        let mut f = vec![0.0; n];
+        for l in loads {
+            for (a, b) in f.iter_mut().zip(self.load_vector(l)) {
+                *a += b;
+            }
+        }
+        let llt = self.matrices.stiffness.llt(Side::Lower).map_err(|e| {
+            TrackError::Parameter(format!(
+                "track stiffness not positive definite ({e:?}): a direction without support"
+            ))
+        })?;
+        let x = llt.solve(Mat::<f64>::from_fn(n, 1, |i, _| f[i]));
+        let fr = self.load_vector(response);
+        Ok((0..n).map(|i| x[(i, 0)] * fr[i]).sum())
+    }
+
+    /// Index of the first sleeper coordinate of sleeper `k`.
+    pub fn sleeper_offset(&self, k: usize) -> usize {
+        2 * self.rail.len() + 6 * k
+    }
+
+    /// Nodes of the rail foot bottom and their width shares (for inspection).
+    pub fn foot_nodes(&self) -> Vec<(usize, f64)> {
+        self.foot.iter().map(|f| (f.node, f.weight)).collect()
+    }
+}
+
+fn sigma(side: Side2) -> f64 {
+    if side == 0 {
+        1.0
+    } else {
+        -1.0
+    }
+}
+
+fn rail_rotation(p: &TrackParams, side: Side2) -> [[f64; 3]; 3] {
+    let a = sigma(side) * p.inclination;
+    let (s, c) = a.sin_cos();
+    // R_x(a): columns are the rail axes (x, y_r, z_r) in the track frame
+    [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]]
+}
+
+/// Foot-bottom nodes (the lowest boundary edges, z_r = min) with Simpson weights of the
+/// quadratic edges, normalised to sum 1.
+fn foot_nodes(mesh: &Mesh) -> Result<Vec<FootNode>, TrackError> {
+    let zmin = mesh
+        .nodes
+        .iter()
+        .map(|p| p[1])
+        .fold(f64::INFINITY, f64::min);
+    let tol = 1e-7;
+    let mut w: std::collections::BTreeMap<usize, f64> = Default::default();
+    for e in mesh.boundary_edges() {
+        if e.iter().all(|&i| (mesh.nodes[i][1] - zmin).abs() < tol) {
+            let len = (mesh.nodes[e[2]][0] - mesh.nodes[e[0]][0]).abs();
+            *w.entry(e[0]).or_default() += len / 6.0;
+            *w.entry(e[1]).or_default() += 4.0 * len / 6.0;
+            *w.entry(e[2]).or_default() += len / 6.0;
+        }
+    }
+    let total: f64 = w.values().sum();
+    if w.is_empty() || total <= 0.0 {
+        return Err(TrackError::Parameter(
+            "rail section has no flat foot bottom".into(),
+        ));
+    }
+    Ok(w.into_iter()
+        .map(|(node, x)| FootNode {
+            node,
+            weight: x / total,
+            yz: mesh.nodes[node],
+        })
+        .collect())
+}
+
+/// Track-frame position (y, z) of a rail-frame section point of rail `side`.
+fn to_track(p: &TrackParams, side: Side2, yz: [f64; 2]) -> [f64; 2] {
+    let r = rail_rotation(p, side);
+    [
+        sigma(side) * 0.5 * p.rail_spacing + r[1][1] * yz[0] + r[1][2] * yz[1],
+        r[2][1] * yz[0] + r[2][2] * yz[1],
+    ]
+}
+
+/// Height of the sleeper's centre of mass [m]: half its height below the mean rail seat.
+fn sleeper_centre_z(p: &TrackParams) -> f64 {
+    let seat = to_track(p, 0, [0.0, -0.172])[1];
+    seat - 0.5 * p.sleeper_height
+}
+
+fn assemble_track(p: &TrackParams, rail: &PeriodicPrismatic, foot: &[FootNode]) -> TrackMatrices {
+    let nr = rail.len();
+    let n = 2 * nr + 6 * p.sleepers;
+    let mut mass = vec![1.0; n];
+    let mut k = Mat::<f64>::zeros(n, n);
+    let mut c = Mat::<f64>::zeros(n, n);
+    for (r, m) in rail.modes.iter().enumerate() {
+        for side in 0..2 {
+            let i = side * nr + r;
+            k[(i, i)] = m.omega * m.omega;
+        }
+    }
+    let zc = sleeper_centre_z(p);
+    // local columns: the rail's ring coordinates then the sleeper's six
+    let nl = nr + 6;
+    let rows = 3 * foot.len();
+    let mut g = Mat::<f64>::zeros(rows, nl);
+    let mut gk = Mat::<f64>::zeros(rows, nl);
+    let mut gc = Mat::<f64>::zeros(rows, nl);
+    let kd = [
+        p.pad_stiffness.lateral,
+        p.pad_stiffness.vertical,
+        p.pad_stiffness.longitudinal,
+    ];
+    let cd = [
+        p.pad_damping.lateral,
+        p.pad_damping.vertical,
+        p.pad_damping.longitudinal,
+    ];
+    for s in 0..p.sleepers {
+        let xk = (s as f64 + 0.5) * p.spacing;
+        let so = 2 * nr + 6 * s;
+        for side in 0..2 {
+            let rot = rail_rotation(p, side);
+            // rows: (foot node i, rail direction d ∈ {y_r, z_r, x}) of δ = u_rail − Rᵀ u_sleeper
+            for (fi, fnode) in foot.iter().enumerate() {
+                let pt = to_track(p, side, fnode.yz);
+                // lever from the sleeper centre to the point (x, y, z)
+                let lever = [0.0, pt[0], pt[1] - zc];
+                for d in 0..3 {
+                    let row = 3 * fi + d;
+                    for r in 0..nr {
+                        g[(row, r)] = rail.node_shape(r, xk, fnode.node)[d];
+                    }
+                    // rail-frame axis of direction d in the track frame
+                    let axis = match d {
+                        0 => [rot[0][1], rot[1][1], rot[2][1]],
+                        1 => [rot[0][2], rot[1][2], rot[2][2]],
+                        _ => [1.0, 0.0, 0.0],
+                    };
+                    // sleeper point displacement t + θ × lever, projected on the axis
+                    for a in 0..3 {
+                        g[(row, nr + a)] = -axis[a];
+                    }
+                    // axis · (θ × l) = θ · (l × axis)
+                    let lx = cross(lever, axis);
+                    for a in 0..3 {
+                        g[(row, nr + 3 + a)] = -lx[a];
+                    }
+                    let (wk, wc) = (fnode.weight * kd[d], fnode.weight * cd[d]);
+                    for col in 0..nl {
+                        gk[(row, col)] = wk * g[(row, col)];
+                        gc[(row, col)] = wc * g[(row, col)];
+                    }
+                }
+            }
+            let kl = g.transpose() * &gk;
+            let cl = g.transpose() * &gc;
+            let map = |i: usize| if i < nr { side * nr + i } else { so + (i - nr) };
+            for j in 0..nl {
+                for i in 0..nl {
+                    k[(map(i), map(j))] += kl[(i, j)];
+                    c[(map(i), map(j))] += cl[(i, j)];
+                }
+            }
+        }
+        // sleeper mass and ballast bushing at the base centre
+        let m = [
+            p.sleeper_mass,
+            p.sleeper_mass,
+            p.sleeper_mass,
+            p.sleeper_inertia[0],
+            p.sleeper_inertia[1],
+            p.sleeper_inertia[2],
+        ];
+        mass[so..so + 6].copy_from_slice(&m);
+        let half = 0.5 * p.rail_spacing;
+        let lever_z = -0.5 * p.sleeper_height;
+        let (kb, cb) = (&p.ballast_stiffness, &p.ballast_damping);
+        let bw2 = p.sleeper_width * p.sleeper_width / 12.0;
+        // translational springs [x, y, z] at the base, rotational [roll, pitch, yaw]
+        let kt = [2.0 * kb.longitudinal, 2.0 * kb.lateral, 2.0 * kb.vertical];
+        let ct = [2.0 * cb.longitudinal, 2.0 * cb.lateral, 2.0 * cb.vertical];
+        let kr = [
+            2.0 * kb.vertical * half * half,
+            2.0 * kb.vertical * bw2,
+            2.0 * kb.longitudinal * half * half,
+        ];
+        let cr = [
+            2.0 * cb.vertical * half * half,
+            2.0 * cb.vertical * bw2,
+            2.0 * cb.longitudinal * half * half,
+        ];
+        let lever = [0.0, 0.0, lever_z];
+        for a in 0..3 {
+            // δ_a = t_a + (θ × l)_a = t_a + θ · (l × e_a)
+            let mut e = [0.0; 3];
+            e[a] = 1.0;
+            let lx = cross(lever, e);
+            let mut row = [0.0; 6];
+            row[a] = 1.0;
+            row[3..6].copy_from_slice(&lx);
+            for i in 0..6 {
+                for j in 0..6 {
+                    k[(so + i, so + j)] += kt[a] * row[i] * row[j];
+                    c[(so + i, so + j)] += ct[a] * row[i] * row[j];
+                }
+            }
+            k[(so + 3 + a, so + 3 + a)] += kr[a];
+            c[(so + 3 + a, so + 3 + a)] += cr[a];
+        }
+    }
+    TrackMatrices {
+        mass,
+        stiffness: k,
+        damping: c,
+    }
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// Undamped modes below `cutoff_hz`: the mass is diagonal, so A = M^{-½} K M^{-½} is a standard
+/// symmetric eigenproblem and φ = M^{-½} y is mass-normalised.
+fn track_modes(m: &TrackMatrices, cutoff_hz: f64) -> Result<(Vec<f64>, Mat<f64>), TrackError> {
+    let n = m.mass.len();
+    let s: Vec<f64> = m.mass.iter().map(|x| 1.0 / x.sqrt()).collect();
+    let a = Mat::<f64>::from_fn(n, n, |i, j| {
+        0.5 * (m.stiffness[(i, j)] + m.stiffness[(j, i)]) * s[i] * s[j]
+    });
+    let evd = a
+        .self_adjoint_eigen(Side::Lower)
+        .map_err(|e| TrackError::Parameter(format!("track eigen-solution: {e:?}")))?;
+    let lam = evd.S().column_vector();
+    let wc = 2.0 * PI * cutoff_hz;
+    let keep: Vec<usize> = (0..n).filter(|&i| lam[i].max(0.0).sqrt() <= wc).collect();
+    if keep.is_empty() {
+        return Err(TrackError::Parameter(format!(
+            "no track mode below the cut-off {cutoff_hz} Hz (lowest {:.1} Hz)",
+            lam[0].max(0.0).sqrt() / (2.0 * PI)
+        )));
+    }
+    // a free direction: λ at round-off of the largest (the pads and ballast hold everything)
+    if lam[keep[0]] <= 1e-12 * lam[n - 1].abs() {
+        return Err(TrackError::Parameter(format!(
+            "the track has a mode of zero stiffness (λ = {:.3e}): a direction without support",
+            lam[keep[0]]
+        )));
+    }
+    let u = evd.U();
+    let modes = Mat::<f64>::from_fn(n, keep.len(), |i, j| u[(i, keep[j])] * s[i]);
+    let omega = keep.iter().map(|&i| lam[i].sqrt()).collect();
+    Ok((omega, modes))
+}

@@ -591,3 +591,55 @@ fn lateral_receptance_vs_beam_with_torsion_on_discrete_supports() {
         }
     }
 }
+
+#[test]
+fn moving_point_shapes_equal_the_projected_point_load() {
+    // the Fourier-sum evaluator of a moving point against the projection of a point load
+    // assembled in the physical coordinates, at positions off the sleepers and on them, both
+    // rails, vertical and lateral; its slope against a central difference
+    let t = small_track();
+    let crown = t.nearest_node([0.0, 0.0]);
+    let foot_edge = t.nearest_node([0.075, -0.172]);
+    for side in 0..2 {
+        for node in [crown, foot_edge] {
+            let rn = t.rail_node(side, node);
+            let nm = rn.n_modes();
+            let (mut s, mut d) = (vec![[0.0; 3]; nm], vec![[0.0; 3]; nm]);
+            for x in [0.0, 0.37, 2.7, 9.1] {
+                rn.shapes(x, &mut s, Some(&mut d));
+                for dir in [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]] {
+                    let p = t.participation(&[RailPoint {
+                        side,
+                        x,
+                        node,
+                        direction: dir,
+                    }]);
+                    let scale = p.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                    for m in 0..nm {
+                        let v = s[m][0] * dir[0] + s[m][1] * dir[1] + s[m][2] * dir[2];
+                        assert!(
+                            (v - p[m]).abs() < 1e-10 * scale,
+                            "side {side} node {node} x {x} mode {m}: {v} vs {p:?}",
+                            p = p[m]
+                        );
+                    }
+                }
+                let hx = 1e-5;
+                let (mut sp, mut sm) = (vec![[0.0; 3]; nm], vec![[0.0; 3]; nm]);
+                rn.shapes(x + hx, &mut sp, None);
+                rn.shapes(x - hx, &mut sm, None);
+                let scale = d.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs()));
+                for m in 0..nm {
+                    for c in 0..3 {
+                        let fd = (sp[m][c] - sm[m][c]) / (2.0 * hx);
+                        assert!(
+                            (fd - d[m][c]).abs() < 1e-6 * scale,
+                            "slope mode {m} comp {c}: {fd} vs {}",
+                            d[m][c]
+                        );
+                    }
+                }
+            }
+        }
+    }
+}

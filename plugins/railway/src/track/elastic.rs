@@ -547,6 +547,137 @@ impl ElasticTrack {
     }
 }
 
+/// A section node of one rail seen from a point that moves along the track (a wheel's
+/// contact): the track-frame shapes of every track mode at any x as Fourier sums over the
+/// rail's harmonics, precomputed once, so that the moving point costs one sine and cosine per
+/// harmonic and a pass over the modes — no allocation. Forces at the point enter the modes as
+/// Φ(x)ᵀF; the material velocity of the rail there is Φ(x) η̇ (not d/dt of Φ(x(t)) η, which adds
+/// the convective term Φ′(x) ẋ η: [`Self::shapes`] gives Φ′ too).
+#[derive(Debug, Clone)]
+pub struct RailNode {
+    /// 0 = left rail, 1 = right
+    pub side: Side2,
+    /// section node
+    pub node: usize,
+    n_modes: usize,
+    kappa: Vec<f64>,
+    /// per harmonic n, per rail component c (y_r, z_r, x), the modes' coefficients of the
+    /// cos-type (a) and sin-type (b) ring coordinates: index (n·3 + c)·n_modes + m
+    a: Vec<f64>,
+    b: Vec<f64>,
+    rot: [[f64; 3]; 3],
+}
+
+impl RailNode {
+    /// Number of track modes.
+    pub fn n_modes(&self) -> usize {
+        self.n_modes
+    }
+
+    /// Track-frame (x, y, z) displacement of each mode at x [m per unit modal coordinate]
+    /// into `out` (length n_modes), and its slope ∂/∂x [1/m] into `slope` if given.
+    pub fn shapes(&self, x: f64, out: &mut [[f64; 3]], mut slope: Option<&mut [[f64; 3]]>) {
+        let nm = self.n_modes;
+        out[..nm].fill([0.0; 3]);
+        if let Some(s) = slope.as_deref_mut() {
+            s[..nm].fill([0.0; 3]);
+        }
+        // accumulate in the rail frame: out[m] = (y_r, z_r, x) first
+        for (n, &k) in self.kappa.iter().enumerate() {
+            let (sn, cs) = (k * x).sin_cos();
+            let base = n * 3 * nm;
+            let (av, aw, au) = (
+                &self.a[base..base + nm],
+                &self.a[base + nm..base + 2 * nm],
+                &self.a[base + 2 * nm..base + 3 * nm],
+            );
+            let (bv, bw, bu) = (
+                &self.b[base..base + nm],
+                &self.b[base + nm..base + 2 * nm],
+                &self.b[base + 2 * nm..base + 3 * nm],
+            );
+            if n == 0 {
+                for m in 0..nm {
+                    out[m][0] += av[m];
+                    out[m][1] += aw[m];
+                    out[m][2] += au[m];
+                }
+                continue;
+            }
+            for m in 0..nm {
+                out[m][0] += av[m] * cs + bv[m] * sn;
+                out[m][1] += aw[m] * cs + bw[m] * sn;
+                out[m][2] += au[m] * sn - bu[m] * cs;
+            }
+            if let Some(s) = slope.as_deref_mut() {
+                for m in 0..nm {
+                    s[m][0] += k * (bv[m] * cs - av[m] * sn);
+                    s[m][1] += k * (bw[m] * cs - aw[m] * sn);
+                    s[m][2] += k * (au[m] * cs + bu[m] * sn);
+                }
+            }
+        }
+        let r = &self.rot;
+        let to_track = |v: [f64; 3]| -> [f64; 3] {
+            // rail components (y_r, z_r, x) → track (x, y, z): R · (x, y_r, z_r)
+            let w = [v[2], v[0], v[1]];
+            [
+                r[0][0] * w[0] + r[0][1] * w[1] + r[0][2] * w[2],
+                r[1][0] * w[0] + r[1][1] * w[1] + r[1][2] * w[2],
+                r[2][0] * w[0] + r[2][1] * w[1] + r[2][2] * w[2],
+            ]
+        };
+        for o in out.iter_mut().take(nm) {
+            *o = to_track(*o);
+        }
+        if let Some(s) = slope {
+            for o in s.iter_mut().take(nm) {
+                *o = to_track(*o);
+            }
+        }
+    }
+}
+
+impl ElasticTrack {
+    /// The moving-point evaluator of section node `node` of rail `side`.
+    pub fn rail_node(&self, side: Side2, node: usize) -> RailNode {
+        let nm = self.omega.len();
+        let nh = self.rail.highest_harmonic() + 1;
+        let mut a = vec![0.0; nh * 3 * nm];
+        let mut b = vec![0.0; nh * 3 * nm];
+        let off = side * self.rail.len();
+        for (r, mode) in self.rail.modes.iter().enumerate() {
+            let sh = self.rail.sections[mode.section].shape[node];
+            let dst = if mode.phase == embers_framework::fem::periodic::Phase::Sin {
+                &mut b
+            } else {
+                &mut a
+            };
+            for c in 0..3 {
+                if sh[c] == 0.0 {
+                    continue;
+                }
+                let base = (mode.harmonic * 3 + c) * nm;
+                for m in 0..nm {
+                    dst[base + m] += sh[c] * self.modes[(off + r, m)];
+                }
+            }
+        }
+        let kappa = (0..nh)
+            .map(|n| 2.0 * PI * n as f64 / self.rail.length)
+            .collect();
+        RailNode {
+            side,
+            node,
+            n_modes: nm,
+            kappa,
+            a,
+            b,
+            rot: self.rail_rotation(side),
+        }
+    }
+}
+
 fn sigma(side: Side2) -> f64 {
     if side == 0 {
         1.0

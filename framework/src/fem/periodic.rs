@@ -19,7 +19,7 @@
 //! (v lateral = mesh x0, w vertical = mesh x1, u axial along x; the SAFE matrices are averaged
 //! over a wavelength with ½, so ∫₀ᴸ of the squared field is L times the section's quadratic form.)
 
-use super::assembly::assemble;
+use super::assembly::{assemble, Constraint};
 use super::eigen::{solve, EigenOptions};
 use super::mesh::Mesh;
 use super::prismatic::Prismatic;
@@ -114,7 +114,42 @@ fn section_modes(
     kappa: f64,
     cutoff_hz: f64,
 ) -> FemResult<SectionModes> {
-    let sys = assemble(mesh, &Prismatic { kappa }, mat, &[], &[])?;
+    if kappa != 0.0 {
+        return section_modes_constrained(mesh, mat, kappa, cutoff_hz, &[]);
+    }
+    // κ = 0: the in-plane (V, W) and the axial (U) families decouple, and their rigid-body
+    // modes share λ = 0; solved apart, every mode belongs to one family (a mirror-symmetric
+    // and a mirror-antisymmetric field along x, which the track's symmetry needs)
+    let nodes = mesh.nodes.len();
+    let fix = |comps: &[usize]| -> Vec<Constraint> {
+        (0..nodes)
+            .flat_map(|node| {
+                comps
+                    .iter()
+                    .map(move |&comp| Constraint::Fix { node, comp })
+            })
+            .collect()
+    };
+    let mut all = section_modes_constrained(mesh, mat, 0.0, cutoff_hz, &fix(&[2]))?;
+    all.extend(section_modes_constrained(
+        mesh,
+        mat,
+        0.0,
+        cutoff_hz,
+        &fix(&[0, 1]),
+    )?);
+    all.sort_by(|a, b| a.0.total_cmp(&b.0));
+    Ok(all)
+}
+
+fn section_modes_constrained(
+    mesh: &Mesh,
+    mat: &Material,
+    kappa: f64,
+    cutoff_hz: f64,
+    constraints: &[Constraint],
+) -> FemResult<SectionModes> {
+    let sys = assemble(mesh, &Prismatic { kappa }, mat, constraints, &[])?;
     let ndof = sys.dofs.len();
     let mut want = 12usize.min(ndof);
     loop {

@@ -49,7 +49,7 @@ fn ring(len: f64, cutoff: f64, h: f64) -> PeriodicPrismatic {
 fn rail_ring_frequencies_are_the_safe_dispersion_at_kappa_n() {
     // the ring's modes of harmonic n are the SAFE section modes of κ_n = 2πn/L, solved here
     // again, independently of the basis, at the wavenumbers of three harmonics; each appears
-    // once at n = 0 and as a cos/sin pair for n > 0
+    // once at n = 0 (there split into in-plane and axial fields) and as a cos/sin pair for n > 0
     let (len, h) = (9.6, 0.008);
     let b = ring(len, 2000.0, h);
     let mesh = rail_mesh("60E1", h).unwrap();
@@ -83,8 +83,16 @@ fn rail_ring_frequencies_are_the_safe_dispersion_at_kappa_n() {
         assert_eq!(got.len(), want.len(), "n = {n}: {got:?} vs {want:?}");
         assert_eq!(sins, if n == 0 { 0 } else { want.len() });
         for (g, w) in got.iter().zip(&want) {
-            // rigid-body modes of n = 0: both ≈ 0 Hz
-            assert!((g - w).abs() <= 1e-9 * w.max(1.0), "n = {n}: {g} vs {w} Hz");
+            // rigid-body modes of n = 0: λ at round-off of the largest (≈ 1e9 rad²/s²), so
+            // f = √λ/2π up to ≈ 1e-3 Hz; the others to solver precision: the Lanczos iteration
+            // stops at Ritz residuals of 1e-10·θ (framework/src/fem/eigen.rs), and the ring
+            // solves κ = 0 as two problems (in-plane and axial) where this solves one, so the
+            // two runs converge differently (1.3e-8 measured at 1293 Hz)
+            if *w < 0.01 {
+                assert!(*g < 0.01, "n = {n}: rigid-body mode at {g} Hz");
+            } else {
+                assert!((g - w).abs() <= 1e-7 * w, "n = {n}: {g} vs {w} Hz");
+            }
         }
     }
 }
@@ -378,6 +386,11 @@ fn modal_truncation_and_damping_vs_full_damped_system() {
         );
         // round-off: two complex LU solves of 556 unknowns whose stiffness spans 1e5 … 6e8 s⁻²
         assert!(e_all < 1e-4, "{what}: every mode kept, {e_all}");
+        // several points with one factorisation per frequency: the same numbers
+        let pr = t.point_receptances(&[p, p], &freqs[..5]);
+        for i in 0..5 {
+            assert!((pr[1][i] - ht[i]).norm() <= 1e-12 * ht[i].norm());
+        }
         assert!(e_t < 0.05, "{what}: truncated, {e_t}");
     }
 }
@@ -642,4 +655,39 @@ fn moving_point_shapes_equal_the_projected_point_load() {
             }
         }
     }
+}
+
+#[test]
+#[ignore = "the default 64-sleeper track: build and receptance timings for docs/performance.md (≈ 1–2 min)"]
+fn default_track_timings() {
+    let t0 = std::time::Instant::now();
+    let t = ElasticTrack::new(TrackParams::default()).unwrap();
+    let build = t0.elapsed().as_secs_f64();
+    let crown = t.nearest_node([0.0, 0.0]);
+    let p = RailPoint {
+        side: 0,
+        x: 0.0,
+        node: crown,
+        direction: [0.0, 0.0, 1.0],
+    };
+    let t1 = std::time::Instant::now();
+    let h = t.receptance(&p, &p, &[100.0, 500.0, 1000.0, 1060.0]);
+    let rec = t1.elapsed().as_secs_f64() / 4.0;
+    let rn = t.rail_node(0, crown);
+    let mut s = vec![[0.0; 3]; rn.n_modes()];
+    let t2 = std::time::Instant::now();
+    for k in 0..1000 {
+        rn.shapes(0.001 * k as f64, &mut s, None);
+    }
+    let mp = t2.elapsed().as_secs_f64() / 1000.0;
+    eprintln!(
+        "default track: {} ring coordinates per rail (harmonics 0…{}), {} physical coordinates, {} track modes ≤ {} Hz; build {build:.1} s; receptance {rec:.3} s per frequency; moving point {:.1} µs; |H| {:?}",
+        t.rail_coordinates(),
+        t.rail.highest_harmonic(),
+        t.coordinates(),
+        t.omega.len(),
+        t.params.cutoff_hz,
+        mp * 1e6,
+        h.iter().map(|z| z.norm()).collect::<Vec<_>>()
+    );
 }

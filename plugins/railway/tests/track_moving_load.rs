@@ -5,7 +5,7 @@
 //! load = kinetic + strain energy + dissipated), and the sleeper-passing frequency v/a in the
 //! contact force of a wheel mass rolling on a Hertzian spring.
 
-use embers_integrators::{by_name, Integrator, IntegratorError, OdeSystem, Settings};
+use embers_integrators::{by_name, IntegratorError, OdeSystem, Settings};
 use embers_railway::track::elastic::{ElasticTrack, RailNode, TrackParams};
 use std::f64::consts::PI;
 

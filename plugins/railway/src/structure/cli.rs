@@ -60,7 +60,7 @@ pub struct ModesArgs {
     /// Track: cut-off of the rail ring basis [Hz].
     #[arg(long, default_value_t = 3000.0)]
     pub rail_cutoff: f64,
-    /// Track: receptance band [Hz], as f0,f1.
+    /// Track: receptance band [Hz], as f0,f1 (clipped to the track cut-off).
     #[arg(long, value_delimiter = ',', default_value = "20,3000")]
     pub band: Vec<f64>,
 }

@@ -27,7 +27,7 @@
 
 use crate::structure::rail::rail_mesh;
 use embers_framework::fem::mesh::Mesh;
-use embers_framework::fem::periodic::{PeriodicPrismatic, RingOptions};
+use embers_framework::fem::periodic::{PeriodicPrismatic, Phase, RingOptions};
 use embers_framework::fem::{FemError, Material};
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat, Side};
@@ -293,6 +293,11 @@ pub struct ElasticTrack {
     pub modal_damping: Mat<f64>,
     /// mass-normalised track modes (columns) in the physical coordinates
     pub modes: Mat<f64>,
+    /// symmetry block of each mode (Bloch class and mirror symmetry): modes of different
+    /// blocks are not coupled by the damping either
+    pub mode_block: Vec<usize>,
+    /// Bloch class p of each block (its rail harmonics are n ≡ ±p mod N)
+    pub block_class: Vec<usize>,
     foot: Vec<FootNode>,
 }
 
@@ -335,8 +340,8 @@ impl ElasticTrack {
             },
         )?;
         let matrices = assemble_track(&params, &rail, &foot);
-        let (omega, modes) = track_modes(&matrices, params.cutoff_hz)?;
-        let modal_damping = modes.transpose() * (&matrices.damping * &modes);
+        let (omega, modes, modal_damping, mode_block, block_class) =
+            track_modes(&params, &rail, &matrices)?;
         let zeta = (0..omega.len())
             .map(|m| modal_damping[(m, m)] / (2.0 * omega[m]))
             .collect();
@@ -348,6 +353,8 @@ impl ElasticTrack {
             zeta,
             modal_damping,
             modes,
+            mode_block,
+            block_class,
             foot,
         })
     }
@@ -428,24 +435,61 @@ impl ElasticTrack {
             self.participation(loads),
             self.participation(std::slice::from_ref(response)),
         );
-        let nm = self.omega.len();
         freqs_hz
             .iter()
             .map(|&f| {
-                let w = 2.0 * PI * f;
-                let a = Mat::<c64>::from_fn(nm, nm, |i, j| {
-                    let k = if i == j {
-                        self.omega[i] * self.omega[i] - w * w
-                    } else {
-                        0.0
-                    };
-                    c64::new(k, w * self.modal_damping[(i, j)])
-                });
-                let b = Mat::<c64>::from_fn(nm, 1, |i, _| c64::new(pl[i], 0.0));
-                let x = a.partial_piv_lu().solve(&b);
-                (0..nm).map(|i| x[(i, 0)] * pr[i]).sum()
+                let x = self.modal_response(2.0 * PI * f, std::slice::from_ref(&pl));
+                (0..pr.len()).map(|i| x[0][i] * pr[i]).sum()
             })
             .collect()
+    }
+
+    /// Modal response η = (Ω² − ω² + iωΦᵀCΦ)⁻¹ f for each of `rhs` (modal forces) at ω
+    /// [rad/s], block by symmetry block (the matrix is block-diagonal).
+    pub fn modal_response(&self, w: f64, rhs: &[Vec<f64>]) -> Vec<Vec<c64>> {
+        let nm = self.omega.len();
+        let mut out = vec![vec![c64::new(0.0, 0.0); nm]; rhs.len()];
+        for b in 0..self.block_class.len() {
+            let idx: Vec<usize> = (0..nm).filter(|&m| self.mode_block[m] == b).collect();
+            if idx.is_empty() {
+                continue;
+            }
+            let nb = idx.len();
+            let a = Mat::<c64>::from_fn(nb, nb, |i, j| {
+                let (mi, mj) = (idx[i], idx[j]);
+                let k = if i == j {
+                    self.omega[mi] * self.omega[mi] - w * w
+                } else {
+                    0.0
+                };
+                c64::new(k, w * self.modal_damping[(mi, mj)])
+            });
+            let r = Mat::<c64>::from_fn(nb, rhs.len(), |i, j| c64::new(rhs[j][idx[i]], 0.0));
+            let x = a.partial_piv_lu().solve(&r);
+            for (j, o) in out.iter_mut().enumerate() {
+                for (i, &m) in idx.iter().enumerate() {
+                    o[m] = x[(i, j)];
+                }
+            }
+        }
+        out
+    }
+
+    /// Point receptances [m/N] of several points at once (one factorisation per frequency
+    /// for all of them): `out[i][f]` is the receptance of `points[i]` to itself.
+    pub fn point_receptances(&self, points: &[RailPoint], freqs_hz: &[f64]) -> Vec<Vec<c64>> {
+        let parts: Vec<Vec<f64>> = points
+            .iter()
+            .map(|p| self.participation(std::slice::from_ref(p)))
+            .collect();
+        let mut out = vec![Vec::with_capacity(freqs_hz.len()); points.len()];
+        for &f in freqs_hz {
+            let x = self.modal_response(2.0 * PI * f, &parts);
+            for (j, o) in out.iter_mut().enumerate() {
+                o.push((0..parts[j].len()).map(|i| x[j][i] * parts[j][i]).sum());
+            }
+        }
+        out
     }
 
     /// The receptance with the diagonal modal damping ζ_m only (for comparison; docs/track.md).
@@ -560,11 +604,14 @@ pub struct RailNode {
     /// section node
     pub node: usize,
     n_modes: usize,
-    kappa: Vec<f64>,
-    /// per harmonic n, per rail component c (y_r, z_r, x), the modes' coefficients of the
-    /// cos-type (a) and sin-type (b) ring coordinates: index (n·3 + c)·n_modes + m
-    a: Vec<f64>,
-    b: Vec<f64>,
+    /// per harmonic n: κ_n [rad/m] and the range of its entries in `modes`, `a`, `b`
+    harmonics: Vec<(f64, std::ops::Range<usize>)>,
+    /// the track modes a harmonic contributes to (those of its Bloch class)
+    modes: Vec<usize>,
+    /// per entry, per rail component (y_r, z_r, x): the coefficients of the cos-type (a) and
+    /// sin-type (b) ring coordinates of that harmonic in that mode
+    a: Vec<[f64; 3]>,
+    b: Vec<[f64; 3]>,
     rot: [[f64; 3]; 3],
 }
 
@@ -583,37 +630,25 @@ impl RailNode {
             s[..nm].fill([0.0; 3]);
         }
         // accumulate in the rail frame: out[m] = (y_r, z_r, x) first
-        for (n, &k) in self.kappa.iter().enumerate() {
+        for (n, (k, range)) in self.harmonics.iter().enumerate() {
             let (sn, cs) = (k * x).sin_cos();
-            let base = n * 3 * nm;
-            let (av, aw, au) = (
-                &self.a[base..base + nm],
-                &self.a[base + nm..base + 2 * nm],
-                &self.a[base + 2 * nm..base + 3 * nm],
-            );
-            let (bv, bw, bu) = (
-                &self.b[base..base + nm],
-                &self.b[base + nm..base + 2 * nm],
-                &self.b[base + 2 * nm..base + 3 * nm],
-            );
-            if n == 0 {
-                for m in 0..nm {
-                    out[m][0] += av[m];
-                    out[m][1] += aw[m];
-                    out[m][2] += au[m];
+            for e in range.clone() {
+                let (m, a, b) = (self.modes[e], &self.a[e], &self.b[e]);
+                let o = &mut out[m];
+                if n == 0 {
+                    o[0] += a[0];
+                    o[1] += a[1];
+                    o[2] += a[2];
+                    continue;
                 }
-                continue;
-            }
-            for m in 0..nm {
-                out[m][0] += av[m] * cs + bv[m] * sn;
-                out[m][1] += aw[m] * cs + bw[m] * sn;
-                out[m][2] += au[m] * sn - bu[m] * cs;
-            }
-            if let Some(s) = slope.as_deref_mut() {
-                for m in 0..nm {
-                    s[m][0] += k * (bv[m] * cs - av[m] * sn);
-                    s[m][1] += k * (bw[m] * cs - aw[m] * sn);
-                    s[m][2] += k * (au[m] * cs + bu[m] * sn);
+                o[0] += a[0] * cs + b[0] * sn;
+                o[1] += a[1] * cs + b[1] * sn;
+                o[2] += a[2] * sn - b[2] * cs;
+                if let Some(s) = slope.as_deref_mut() {
+                    let d = &mut s[m];
+                    d[0] += k * (b[0] * cs - a[0] * sn);
+                    d[1] += k * (b[1] * cs - a[1] * sn);
+                    d[2] += k * (a[2] * cs + b[2] * sn);
                 }
             }
         }
@@ -643,34 +678,53 @@ impl ElasticTrack {
     pub fn rail_node(&self, side: Side2, node: usize) -> RailNode {
         let nm = self.omega.len();
         let nh = self.rail.highest_harmonic() + 1;
-        let mut a = vec![0.0; nh * 3 * nm];
-        let mut b = vec![0.0; nh * 3 * nm];
+        let nsl = self.params.sleepers;
+        let class = |n: usize| {
+            let q = n % nsl;
+            q.min(nsl - q)
+        };
+        let mode_class: Vec<usize> = self
+            .mode_block
+            .iter()
+            .map(|&b| self.block_class[b])
+            .collect();
         let off = side * self.rail.len();
-        for (r, mode) in self.rail.modes.iter().enumerate() {
-            let sh = self.rail.sections[mode.section].shape[node];
-            let dst = if mode.phase == embers_framework::fem::periodic::Phase::Sin {
-                &mut b
-            } else {
-                &mut a
-            };
-            for c in 0..3 {
-                if sh[c] == 0.0 {
-                    continue;
+        let mut harmonics = Vec::with_capacity(nh);
+        let (mut modes, mut a, mut b) = (Vec::new(), Vec::new(), Vec::new());
+        for n in 0..nh {
+            let start = modes.len();
+            let ring: Vec<usize> = (0..self.rail.len())
+                .filter(|&r| self.rail.modes[r].harmonic == n)
+                .collect();
+            for m in (0..nm).filter(|&m| mode_class[m] == class(n)) {
+                let (mut am, mut bm) = ([0.0; 3], [0.0; 3]);
+                for &r in &ring {
+                    let mode = &self.rail.modes[r];
+                    let sh = self.rail.sections[mode.section].shape[node];
+                    let phi = self.modes[(off + r, m)];
+                    let dst = if mode.phase == Phase::Sin {
+                        &mut bm
+                    } else {
+                        &mut am
+                    };
+                    for c in 0..3 {
+                        dst[c] += sh[c] * phi;
+                    }
                 }
-                let base = (mode.harmonic * 3 + c) * nm;
-                for m in 0..nm {
-                    dst[base + m] += sh[c] * self.modes[(off + r, m)];
+                if am.iter().chain(&bm).any(|v| *v != 0.0) {
+                    modes.push(m);
+                    a.push(am);
+                    b.push(bm);
                 }
             }
+            harmonics.push((2.0 * PI * n as f64 / self.rail.length, start..modes.len()));
         }
-        let kappa = (0..nh)
-            .map(|n| 2.0 * PI * n as f64 / self.rail.length)
-            .collect();
         RailNode {
             side,
             node,
             n_modes: nm,
-            kappa,
+            harmonics,
+            modes,
             a,
             b,
             rot: self.rail_rotation(side),
@@ -878,35 +932,206 @@ fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     ]
 }
 
-/// Undamped modes below `cutoff_hz`: the mass is diagonal, so A = M^{-½} K M^{-½} is a standard
-/// symmetric eigenproblem and φ = M^{-½} y is mass-normalised.
-fn track_modes(m: &TrackMatrices, cutoff_hz: f64) -> Result<(Vec<f64>, Mat<f64>), TrackError> {
+/// A column of the symmetry-adapted basis: a ring coordinate of one rail, or a sleeper
+/// coordinate a ∈ 0..6 with the pattern cos κ_p x_k or sin κ_p x_k over the sleepers.
+#[derive(Debug, Clone, Copy)]
+enum BlockColumn {
+    Rail(usize),
+    Sleeper { coord: usize, cos: bool },
+}
+
+/// The symmetry blocks of the track: the track is invariant under a shift by one bay (the
+/// pads repeat every a) and under the mirror x → −x (sleepers at (k + ½)a), so its matrices
+/// are block-diagonal in a basis of Bloch classes p = 0 … N/2 (rail harmonics n ≡ ±p mod N and
+/// the sleeper patterns cos/sin κ_p x_k) split into mirror-symmetric and antisymmetric fields
+/// (the periodic-structure decomposition: Mead 1996, J. Sound Vib. 190(3); Thompson 2009,
+/// *Railway Noise and Vibration*, §3.5 for the periodic track). Each block is small (≈ 40 for
+/// 64 sleepers); the double frequencies of the ring (the two members of a class p) fall into
+/// different blocks. Returns, per block, its class p and columns.
+fn symmetry_blocks(p: &TrackParams, rail: &PeriodicPrismatic) -> Vec<(usize, Vec<BlockColumn>)> {
+    let nsl = p.sleepers;
+    let nr = rail.len();
+    let class = |n: usize| {
+        let q = n % nsl;
+        q.min(nsl - q)
+    };
+    let mut blocks = Vec::new();
+    for c in 0..=nsl / 2 {
+        for sym in [true, false] {
+            let mut cols = Vec::new();
+            for side in 0..2 {
+                for (r, m) in rail.modes.iter().enumerate() {
+                    if class(m.harmonic) != c {
+                        continue;
+                    }
+                    let symmetric = match m.phase {
+                        Phase::Cos => true,
+                        Phase::Sin => false,
+                        // n = 0: the in-plane family is even along x, the axial one odd
+                        Phase::Uniform => {
+                            rail.sections[m.section].shape.iter().all(|v| v[2] == 0.0)
+                        }
+                    };
+                    if symmetric == sym {
+                        cols.push(BlockColumn::Rail(side * nr + r));
+                    }
+                }
+            }
+            // (ty, tz, roll) are even under the mirror, (tx, pitch, yaw) odd
+            for coord in 0..6 {
+                let even = (1..=3).contains(&coord);
+                let cos = even == sym;
+                if pattern_norm(p, c, cos) > 1e-9 {
+                    cols.push(BlockColumn::Sleeper { coord, cos });
+                }
+            }
+            if !cols.is_empty() {
+                blocks.push((c, cols));
+            }
+        }
+    }
+    blocks
+}
+
+/// Σ_k pattern(x_k)² of the sleeper pattern cos/sin κ_c x_k.
+fn pattern_norm(p: &TrackParams, c: usize, cos: bool) -> f64 {
+    (0..p.sleepers)
+        .map(|k| sleeper_pattern(p, c, cos, k).powi(2))
+        .sum()
+}
+
+fn sleeper_pattern(p: &TrackParams, c: usize, cos: bool, k: usize) -> f64 {
+    let ph = 2.0 * PI * c as f64 * (k as f64 + 0.5) / p.sleepers as f64;
+    if cos {
+        ph.cos()
+    } else {
+        ph.sin()
+    }
+}
+
+/// The column as a sparse vector of the physical coordinates (orthonormal columns).
+fn column_entries(p: &TrackParams, nr: usize, c: usize, col: BlockColumn) -> Vec<(usize, f64)> {
+    match col {
+        BlockColumn::Rail(i) => vec![(i, 1.0)],
+        BlockColumn::Sleeper { coord, cos } => {
+            let nrm = pattern_norm(p, c, cos).sqrt();
+            (0..p.sleepers)
+                .map(|k| (2 * nr + 6 * k + coord, sleeper_pattern(p, c, cos, k) / nrm))
+                .collect()
+        }
+    }
+}
+
+/// Tᵀ A T of one block for a dense physical matrix A, with the block's sparse columns.
+fn project(a: &Mat<f64>, cols: &[Vec<(usize, f64)>]) -> Mat<f64> {
+    let n = a.nrows();
+    let nb = cols.len();
+    let mut at = Mat::<f64>::zeros(n, nb);
+    for (j, cj) in cols.iter().enumerate() {
+        for &(i, t) in cj {
+            for r in 0..n {
+                at[(r, j)] += a[(r, i)] * t;
+            }
+        }
+    }
+    let mut out = Mat::<f64>::zeros(nb, nb);
+    for (i, ci) in cols.iter().enumerate() {
+        for j in 0..nb {
+            out[(i, j)] = ci.iter().map(|&(r, t)| t * at[(r, j)]).sum();
+        }
+    }
+    out
+}
+
+/// Undamped track modes below `cutoff_hz` and the damping projected onto them, block by
+/// symmetry block: per block the standard symmetric problem A = M^{-½} K M^{-½} (the mass is
+/// diagonal in the block basis too), φ = T M^{-½} y mass-normalised. Returns ω (ascending),
+/// the modes (columns, physical coordinates), ΦᵀCΦ and each mode's block.
+#[allow(clippy::type_complexity)]
+fn track_modes(
+    p: &TrackParams,
+    rail: &PeriodicPrismatic,
+    m: &TrackMatrices,
+) -> Result<(Vec<f64>, Mat<f64>, Mat<f64>, Vec<usize>, Vec<usize>), TrackError> {
     let n = m.mass.len();
-    let s: Vec<f64> = m.mass.iter().map(|x| 1.0 / x.sqrt()).collect();
-    let a = Mat::<f64>::from_fn(n, n, |i, j| {
-        0.5 * (m.stiffness[(i, j)] + m.stiffness[(j, i)]) * s[i] * s[j]
-    });
-    let evd = a
-        .self_adjoint_eigen(Side::Lower)
-        .map_err(|e| TrackError::Parameter(format!("track eigen-solution: {e:?}")))?;
-    let lam = evd.S().column_vector();
-    let wc = 2.0 * PI * cutoff_hz;
-    let keep: Vec<usize> = (0..n).filter(|&i| lam[i].max(0.0).sqrt() <= wc).collect();
-    if keep.is_empty() {
+    let nr = rail.len();
+    let wc = 2.0 * PI * p.cutoff_hz;
+    // (ω, block, column in the physical coordinates)
+    let mut found: Vec<(f64, usize, Vec<f64>)> = Vec::new();
+    let mut lowest = f64::INFINITY;
+    let mut largest = 0.0f64;
+    let blocks = symmetry_blocks(p, rail);
+    let mut covered = 0;
+    for (b, (c, cols)) in blocks.iter().enumerate() {
+        let entries: Vec<Vec<(usize, f64)>> = cols
+            .iter()
+            .map(|&col| column_entries(p, nr, *c, col))
+            .collect();
+        covered += entries.len();
+        let kb = project(&m.stiffness, &entries);
+        let mb: Vec<f64> = entries
+            .iter()
+            .map(|e| e.iter().map(|&(i, t)| t * t * m.mass[i]).sum::<f64>())
+            .collect();
+        let nb = entries.len();
+        let s: Vec<f64> = mb.iter().map(|x| 1.0 / x.sqrt()).collect();
+        let a = Mat::<f64>::from_fn(nb, nb, |i, j| 0.5 * (kb[(i, j)] + kb[(j, i)]) * s[i] * s[j]);
+        let evd = a
+            .self_adjoint_eigen(Side::Lower)
+            .map_err(|e| TrackError::Parameter(format!("track eigen-solution: {e:?}")))?;
+        let lam = evd.S().column_vector();
+        let u = evd.U();
+        for k in 0..nb {
+            lowest = lowest.min(lam[k]);
+            largest = largest.max(lam[k].abs());
+            if lam[k].max(0.0).sqrt() > wc {
+                continue;
+            }
+            let mut phi = vec![0.0; n];
+            for (j, e) in entries.iter().enumerate() {
+                let y = u[(j, k)] * s[j];
+                for &(i, t) in e {
+                    phi[i] += t * y;
+                }
+            }
+            found.push((lam[k].max(0.0).sqrt(), b, phi));
+        }
+    }
+    // every physical coordinate in exactly one block column (orthonormal basis)
+    debug_assert_eq!(covered, n, "symmetry blocks do not span the track");
+    if covered != n {
         return Err(TrackError::Parameter(format!(
-            "no track mode below the cut-off {cutoff_hz} Hz (lowest {:.1} Hz)",
-            lam[0].max(0.0).sqrt() / (2.0 * PI)
+            "symmetry blocks span {covered} of {n} coordinates"
+        )));
+    }
+    if found.is_empty() {
+        return Err(TrackError::Parameter(format!(
+            "no track mode below the cut-off {} Hz (lowest {:.1} Hz)",
+            p.cutoff_hz,
+            lowest.max(0.0).sqrt() / (2.0 * PI)
         )));
     }
     // a free direction: λ at round-off of the largest (the pads and ballast hold everything)
-    if lam[keep[0]] <= 1e-12 * lam[n - 1].abs() {
+    if lowest <= 1e-12 * largest {
         return Err(TrackError::Parameter(format!(
-            "the track has a mode of zero stiffness (λ = {:.3e}): a direction without support",
-            lam[keep[0]]
+            "the track has a mode of zero stiffness (λ = {lowest:.3e}): a direction without support"
         )));
     }
-    let u = evd.U();
-    let modes = Mat::<f64>::from_fn(n, keep.len(), |i, j| u[(i, keep[j])] * s[i]);
-    let omega = keep.iter().map(|&i| lam[i].sqrt()).collect();
-    Ok((omega, modes))
+    found.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let nm = found.len();
+    let omega: Vec<f64> = found.iter().map(|f| f.0).collect();
+    let block: Vec<usize> = found.iter().map(|f| f.1).collect();
+    let modes = Mat::<f64>::from_fn(n, nm, |i, j| found[j].2[i]);
+    // ΦᵀCΦ: zero between blocks; within a block from the physical damping
+    let cphi = &m.damping * &modes;
+    let mut cm = Mat::<f64>::zeros(nm, nm);
+    for i in 0..nm {
+        for j in 0..nm {
+            if block[i] == block[j] {
+                cm[(i, j)] = (0..n).map(|r| modes[(r, i)] * cphi[(r, j)]).sum();
+            }
+        }
+    }
+    let classes = blocks.iter().map(|b| b.0).collect();
+    Ok((omega, modes, cm, block, classes))
 }

@@ -194,7 +194,23 @@ pub fn run(a: &TrackModesArgs) -> anyhow::Result<()> {
     let t = ElasticTrack::new(a.params.clone())?;
     let build_s = t0.elapsed().as_secs_f64();
     let modes = mode_summaries(&t);
-    let freqs = log_frequencies(a.band.0, a.band.1, 60);
+    // above the track cut-off the kept modes do not describe the track
+    let f1 = a.band.1.min(t.params.cutoff_hz);
+    if f1 <= a.band.0 {
+        anyhow::bail!(
+            "receptance band {}–{} Hz lies above the track cut-off {} Hz",
+            a.band.0,
+            a.band.1,
+            t.params.cutoff_hz
+        );
+    }
+    if f1 < a.band.1 && !a.json {
+        eprintln!(
+            "receptance band clipped to the track cut-off: {}–{f1} Hz",
+            a.band.0
+        );
+    }
+    let freqs = log_frequencies(a.band.0, f1, 100);
     let pts = standard_points(&t);
     let rec: Vec<Vec<c64>> = pts
         .iter()
@@ -367,6 +383,8 @@ pub fn receptance_plot(
     ch.configure_mesh()
         .x_desc("frequency [Hz]")
         .y_desc("receptance |u/F| [m/N]")
+        .x_labels(8)
+        .x_label_formatter(&|v| format!("{v:.0}"))
         .y_label_formatter(&|v| format!("{v:.0e}"))
         .draw()?;
     let colours = [BLUE, RED, GREEN, MAGENTA, BLACK, CYAN];

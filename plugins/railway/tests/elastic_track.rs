@@ -691,3 +691,78 @@ fn default_track_timings() {
         h.iter().map(|z| z.norm()).collect::<Vec<_>>()
     );
 }
+
+#[test]
+fn rail_head_pose_under_vertical_and_lateral_loads() {
+    // the head's rigid-section fit under quasi-static (1 Hz) loads at the crown of both rails:
+    // vertical in phase — head vertical = crown vertical within 1 % (the head barely compresses),
+    // roll 0 by symmetry; pushed outwards — head lateral within 1 % of the crown's, and the head roll against the twist θ of the
+    // beam with Vlasov torsion (beam_reference.rs, θ from two response heights): the SAFE head
+    // turns more (measured +5 % at mid-span, +9 % above a sleeper), by the bending of the web
+    // that the beam has not.
+    let (t, _, lat) = track_pair(1.0);
+    let a = t.params.spacing;
+    let crown = t.nearest_node([0.0, 0.0]);
+    let w = 2.0 * PI * 1.0;
+    for x in [4.0 * a, 4.5 * a] {
+        let head = t.rail_head(0);
+        let node = t.rail_node(0, crown);
+        let nm = head.n_modes();
+        let (mut sh, mut sn) = (vec![[0.0; 3]; nm], vec![[0.0; 3]; nm]);
+        head.shapes(x, &mut sh, None);
+        node.shapes(x, &mut sn, None);
+        let vert: Vec<RailPoint> = (0..2)
+            .map(|side| RailPoint {
+                side,
+                x,
+                node: crown,
+                direction: [0.0, 0.0, 1.0],
+            })
+            .collect();
+        let latl = [
+            RailPoint {
+                side: 0,
+                x,
+                node: crown,
+                direction: [0.0, 1.0, 0.0],
+            },
+            RailPoint {
+                side: 1,
+                x,
+                node: crown,
+                direction: [0.0, -1.0, 0.0],
+            },
+        ];
+        let r = t.modal_response(w, &[t.participation(&vert), t.participation(&latl)]);
+        let dot = |s: &[[f64; 3]], c: usize, q: &[faer::c64]| -> f64 {
+            (0..nm).map(|m| s[m][c] * q[m].re).sum()
+        };
+        let (hz, cz, hroll_v) = (dot(&sh, 1, &r[0]), dot(&sn, 2, &r[0]), dot(&sh, 2, &r[0]));
+        let (hy, cy, hroll) = (dot(&sh, 0, &r[1]), dot(&sn, 1, &r[1]), dot(&sh, 2, &r[1]));
+        // beam: lateral at height h above the shear centre is v − hθ
+        let (h1, h2) = (0.172 - Z_S_60E1, 0.0);
+        let b1 = beam_reference::lateral_receptance(&lat, x, h1, x, h1, &[1.0])[0].re;
+        let b2 = beam_reference::lateral_receptance(&lat, x, h1, x, h2, &[1.0])[0].re;
+        let theta = -(b1 - b2) / (h1 - h2);
+        eprintln!(
+            "x = {x:.2}: vertical: head {hz:.4e}, crown {cz:.4e} m/N, roll {hroll_v:.1e}; lateral: head {hy:.4e}, crown {cy:.4e} m/N; head roll {hroll:.4e} rad/N, beam twist {theta:.4e} ({:+.1} %)",
+            100.0 * (hroll - theta) / theta
+        );
+        assert!(
+            (hz - cz).abs() < 0.01 * cz.abs(),
+            "vertical head {hz} vs crown {cz}"
+        );
+        assert!(
+            hroll_v.abs() < 1e-6 * hz.abs() / 0.1,
+            "roll under symmetric vertical load {hroll_v}"
+        );
+        assert!(
+            (hy - cy).abs() < 0.01 * cy.abs(),
+            "lateral head {hy} vs crown {cy}"
+        );
+        assert!(
+            hroll.signum() == theta.signum() && hroll.abs() >= theta.abs(),
+            "head roll {hroll} vs beam twist {theta}"
+        );
+    }
+}

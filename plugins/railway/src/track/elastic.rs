@@ -28,6 +28,7 @@
 use crate::structure::rail::rail_mesh;
 use embers_framework::fem::mesh::Mesh;
 use embers_framework::fem::periodic::{PeriodicPrismatic, Phase, RingOptions};
+use embers_framework::fem::shape::{self, GAUSS3};
 use embers_framework::fem::{FemError, Material};
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat, Side};
@@ -613,6 +614,17 @@ pub struct RailNode {
     a: Vec<[f64; 3]>,
     b: Vec<[f64; 3]>,
     rot: [[f64; 3]; 3],
+    kind: PointKind,
+}
+
+/// What a [`RailNode`] returns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum PointKind {
+    /// the displacement (y_r, z_r, x) of one node, returned in the track frame (x, y, z)
+    Node,
+    /// the rigid in-plane motion of the rail head (lateral and vertical at the crown, roll),
+    /// returned as (lateral y, vertical z, roll about x) in the track frame
+    Head,
 }
 
 impl RailNode {
@@ -629,6 +641,8 @@ impl RailNode {
         if let Some(s) = slope.as_deref_mut() {
             s[..nm].fill([0.0; 3]);
         }
+        // the third output of a node is the axial displacement (sin-type for a Cos coordinate)
+        let axial = self.kind == PointKind::Node;
         // accumulate in the rail frame: out[m] = (y_r, z_r, x) first
         for (n, (k, range)) in self.harmonics.iter().enumerate() {
             let (sn, cs) = (k * x).sin_cos();
@@ -643,24 +657,43 @@ impl RailNode {
                 }
                 o[0] += a[0] * cs + b[0] * sn;
                 o[1] += a[1] * cs + b[1] * sn;
-                o[2] += a[2] * sn - b[2] * cs;
+                if axial {
+                    o[2] += a[2] * sn - b[2] * cs;
+                } else {
+                    o[2] += a[2] * cs + b[2] * sn;
+                }
                 if let Some(s) = slope.as_deref_mut() {
                     let d = &mut s[m];
                     d[0] += k * (b[0] * cs - a[0] * sn);
                     d[1] += k * (b[1] * cs - a[1] * sn);
-                    d[2] += k * (a[2] * cs + b[2] * sn);
+                    if axial {
+                        d[2] += k * (a[2] * cs + b[2] * sn);
+                    } else {
+                        d[2] += k * (b[2] * cs - a[2] * sn);
+                    }
                 }
             }
         }
         let r = &self.rot;
+        let kind = self.kind;
         let to_track = |v: [f64; 3]| -> [f64; 3] {
-            // rail components (y_r, z_r, x) → track (x, y, z): R · (x, y_r, z_r)
-            let w = [v[2], v[0], v[1]];
-            [
-                r[0][0] * w[0] + r[0][1] * w[1] + r[0][2] * w[2],
-                r[1][0] * w[0] + r[1][1] * w[1] + r[1][2] * w[2],
-                r[2][0] * w[0] + r[2][1] * w[1] + r[2][2] * w[2],
-            ]
+            match kind {
+                // rail components (y_r, z_r, x) → track (x, y, z): R · (x, y_r, z_r)
+                PointKind::Node => {
+                    let w = [v[2], v[0], v[1]];
+                    [
+                        r[0][0] * w[0] + r[0][1] * w[1] + r[0][2] * w[2],
+                        r[1][0] * w[0] + r[1][1] * w[1] + r[1][2] * w[2],
+                        r[2][0] * w[0] + r[2][1] * w[1] + r[2][2] * w[2],
+                    ]
+                }
+                // (y_r, z_r) turned into (y, z); the roll about x is the same in both frames
+                PointKind::Head => [
+                    r[1][1] * v[0] + r[1][2] * v[1],
+                    r[2][1] * v[0] + r[2][2] * v[1],
+                    v[2],
+                ],
+            }
         };
         for o in out.iter_mut().take(nm) {
             *o = to_track(*o);
@@ -674,8 +707,77 @@ impl RailNode {
 }
 
 impl ElasticTrack {
-    /// The moving-point evaluator of section node `node` of rail `side`.
+    /// The moving-point evaluator of section node `node` of rail `side`: [`RailNode::shapes`]
+    /// gives the node's displacement (x, y, z) in the track frame.
     pub fn rail_node(&self, side: Side2, node: usize) -> RailNode {
+        let id = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        self.rail_functional(side, node, &[(node, id)], PointKind::Node)
+    }
+
+    /// The moving-point evaluator of the head of rail `side` as a rigid section: the
+    /// least-squares in-plane rigid motion (translation and roll) of the head's nodes above
+    /// the head's underside (51 mm below the crown), weighted by their share of the head's
+    /// area. [`RailNode::shapes`] then gives per mode (lateral y and vertical z displacement
+    /// of the crown point, roll about x) in the track frame [m, m, rad per unit coordinate]:
+    /// the pose the contact geometry needs, and by the same functional (virtual work) the
+    /// generalized forces of a contact force and moment on the head.
+    pub fn rail_head(&self, side: Side2) -> RailNode {
+        let mesh = &self.rail.mesh;
+        let z_under = -0.051;
+        // lumped area weights ∫N_i dA over the elements inside the head
+        let mut w = vec![0.0; mesh.nodes.len()];
+        for (ie, e) in mesh.elements.iter().enumerate() {
+            if e[..4].iter().any(|&i| mesh.nodes[i][1] < z_under - 1e-9) {
+                continue;
+            }
+            let xe = mesh.element_xy(ie);
+            for (xi, wx) in GAUSS3.0.iter().zip(GAUSS3.1) {
+                for (eta, wy) in GAUSS3.0.iter().zip(GAUSS3.1) {
+                    let p = shape::point(&xe, *xi, *eta);
+                    for i in 0..8 {
+                        w[e[i]] += wx * wy * p.det_j * p.n[i];
+                    }
+                }
+            }
+        }
+        let total: f64 = w.iter().sum();
+        let c = [
+            (0..w.len()).map(|i| w[i] * mesh.nodes[i][0]).sum::<f64>() / total,
+            (0..w.len()).map(|i| w[i] * mesh.nodes[i][1]).sum::<f64>() / total,
+        ];
+        let polar: f64 = (0..w.len())
+            .map(|i| w[i] * ((mesh.nodes[i][0] - c[0]).powi(2) + (mesh.nodes[i][1] - c[1]).powi(2)))
+            .sum();
+        // t = Σw u/Σw, θ = Σw (−(z−z_c) v + (y−y_c) w)/Σw r²; at the crown (0, 0):
+        // dy = t_y + θ z_c, dz = t_z − θ y_c
+        let weights: Vec<(usize, [[f64; 3]; 3])> = (0..w.len())
+            .filter(|&i| w[i] != 0.0)
+            .map(|i| {
+                let (dy, dz) = (mesh.nodes[i][0] - c[0], mesh.nodes[i][1] - c[1]);
+                let (tw, rw) = (w[i] / total, w[i] / polar);
+                let roll = [-dz * rw, dy * rw, 0.0];
+                (
+                    i,
+                    [
+                        [tw + c[1] * roll[0], c[1] * roll[1], 0.0],
+                        [-c[0] * roll[0], tw - c[0] * roll[1], 0.0],
+                        roll,
+                    ],
+                )
+            })
+            .collect();
+        self.rail_functional(side, 0, &weights, PointKind::Head)
+    }
+
+    /// Evaluator of a linear functional of the section nodes' (V, W, U): output o =
+    /// Σ_i W_i[o] · u_i.
+    fn rail_functional(
+        &self,
+        side: Side2,
+        node: usize,
+        weights: &[(usize, [[f64; 3]; 3])],
+        kind: PointKind,
+    ) -> RailNode {
         let nm = self.omega.len();
         let nh = self.rail.highest_harmonic() + 1;
         let nsl = self.params.sleepers;
@@ -689,6 +791,22 @@ impl ElasticTrack {
             .map(|&b| self.block_class[b])
             .collect();
         let off = side * self.rail.len();
+        // the functional of every section shape
+        let section_value: Vec<[f64; 3]> = self
+            .rail
+            .sections
+            .iter()
+            .map(|sec| {
+                let mut o = [0.0; 3];
+                for (i, wi) in weights {
+                    let sh = sec.shape[*i];
+                    for r in 0..3 {
+                        o[r] += wi[r][0] * sh[0] + wi[r][1] * sh[1] + wi[r][2] * sh[2];
+                    }
+                }
+                o
+            })
+            .collect();
         let mut harmonics = Vec::with_capacity(nh);
         let (mut modes, mut a, mut b) = (Vec::new(), Vec::new(), Vec::new());
         for n in 0..nh {
@@ -700,7 +818,7 @@ impl ElasticTrack {
                 let (mut am, mut bm) = ([0.0; 3], [0.0; 3]);
                 for &r in &ring {
                     let mode = &self.rail.modes[r];
-                    let sh = self.rail.sections[mode.section].shape[node];
+                    let sh = section_value[mode.section];
                     let phi = self.modes[(off + r, m)];
                     let dst = if mode.phase == Phase::Sin {
                         &mut bm
@@ -728,6 +846,7 @@ impl ElasticTrack {
             a,
             b,
             rot: self.rail_rotation(side),
+            kind,
         }
     }
 }

@@ -270,6 +270,13 @@ pub fn run(a: &TrackModesArgs) -> anyhow::Result<()> {
         );
         receptance_plot(&p, &title, &series)
             .map_err(|e| anyhow::anyhow!("plot {}: {e}", p.display()))?;
+        let p = a.out.join("track_modes.png");
+        let title = format!(
+            "Track modes by dominant rail wavenumber — {} on {} sleepers at {} m",
+            t.params.rail, t.params.sleepers, t.params.spacing
+        );
+        modes_plot(&p, &title, &modes, t.params.length(), t.params.spacing)
+            .map_err(|e| anyhow::anyhow!("plot {}: {e}", p.display()))?;
     }
     let pk: Vec<(&str, Vec<(f64, f64)>)> = pts
         .iter()
@@ -298,7 +305,7 @@ pub fn run(a: &TrackModesArgs) -> anyhow::Result<()> {
                 "highest_harmonic": t.rail.highest_harmonic(), "coordinates": t.coordinates(),
                 "track_modes": modes.len(), "build_seconds": build_s, "seconds": secs,
                 "modes": modes, "receptance_peaks": peaks_json,
-                "files": ["track_modes.csv", "track_receptance.csv", "track_receptance.png"]
+                "files": ["track_modes.csv", "track_receptance.csv", "track_receptance.png", "track_modes.png"]
             })
         );
     } else {
@@ -339,7 +346,7 @@ pub fn run(a: &TrackModesArgs) -> anyhow::Result<()> {
             if a.no_plots {
                 ""
             } else {
-                ", track_receptance.png"
+                ", track_receptance.png, track_modes.png"
             }
         );
     }
@@ -401,4 +408,134 @@ pub fn receptance_plot(
         .draw()?;
     root.present()?;
     Ok(())
+}
+
+/// The track's modes as points (dominant rail wavenumber 2πn/L, frequency), coloured by what
+/// moves most: the sleepers, or the rails laterally, vertically or longitudinally — the
+/// track's dispersion diagram with the pinned–pinned wavenumber π/a marked.
+pub fn modes_plot(
+    path: &Path,
+    title: &str,
+    modes: &[ModeSummary],
+    length: f64,
+    spacing: f64,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let root = BitMapBackend::new(path, (1000, 650)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let kap = |m: &ModeSummary| 2.0 * PI * m.harmonic as f64 / length;
+    let kmax = modes.iter().map(kap).fold(1.0f64, f64::max) * 1.05;
+    let fmax = modes.iter().map(|m| m.frequency_hz).fold(1.0f64, f64::max) * 1.05;
+    let mut ch = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 22))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(70)
+        .build_cartesian_2d(0.0..kmax, 0.0..fmax)?;
+    ch.configure_mesh()
+        .x_desc("dominant rail wavenumber 2πn/L [rad/m]")
+        .y_desc("frequency [Hz]")
+        .draw()?;
+    let groups: [(&str, RGBColor); 4] = [
+        ("sleepers ≥ 50 %", BLACK),
+        ("rails, lateral", BLUE),
+        ("rails, vertical", RED),
+        ("rails, longitudinal", GREEN),
+    ];
+    for (g, (name, colour)) in groups.iter().enumerate() {
+        let c = *colour;
+        let pts: Vec<(f64, f64)> = modes
+            .iter()
+            .filter(|m| {
+                let which = if m.sleepers >= 0.5 {
+                    0
+                } else {
+                    let d = m.rail_direction;
+                    1 + (0..3).max_by(|&a, &b| d[a].total_cmp(&d[b])).unwrap_or(0)
+                };
+                which == g
+            })
+            .map(|m| (kap(m), m.frequency_hz))
+            .collect();
+        ch.draw_series(pts.iter().map(|&p| Circle::new(p, 3, c.filled())))?
+            .label(*name)
+            .legend(move |(x, y)| Circle::new((x + 10, y), 4, c.filled()));
+    }
+    // the pinned–pinned wavenumber: half a wavelength per bay
+    let kp = PI / spacing;
+    if kp < kmax {
+        ch.draw_series(LineSeries::new(
+            vec![(kp, 0.0), (kp, fmax)],
+            BLACK.mix(0.5).stroke_width(1),
+        ))?
+        .label("pinned–pinned wavenumber π/a")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.mix(0.5)));
+    }
+    ch.configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::LowerRight)
+        .draw()?;
+    root.present()?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn modes_track_writes_tables_and_plots() {
+        // a small track end to end: the CSV tables parse, with the header and one row per
+        // mode / frequency, and both plots are written
+        let out = std::env::temp_dir().join(format!("embers-track-modes-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&out);
+        let params = TrackParams {
+            sleepers: 4,
+            mesh_size: 0.012,
+            rail_cutoff_hz: 1500.0,
+            cutoff_hz: 1000.0,
+            ..Default::default()
+        };
+        run(&TrackModesArgs {
+            params,
+            out: out.clone(),
+            band: (20.0, 3000.0),
+            json: true,
+            no_plots: false,
+        })
+        .unwrap();
+        let modes = std::fs::read_to_string(out.join("track_modes.csv")).unwrap();
+        let mut lines = modes.lines();
+        assert!(lines
+            .next()
+            .unwrap()
+            .starts_with("mode,frequency_hz,damping_ratio"));
+        let rows: Vec<Vec<f64>> = lines
+            .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect())
+            .collect();
+        assert!(
+            rows.len() > 10
+                && rows
+                    .iter()
+                    .all(|r| r.len() == 10 && r[1] > 0.0 && r[1] <= 1000.0)
+        );
+        let rec = std::fs::read_to_string(out.join("track_receptance.csv")).unwrap();
+        let mut lines = rec.lines();
+        assert_eq!(lines.next().unwrap().split(',').count(), 9);
+        let f: Vec<f64> = lines
+            .map(|l| l.split(',').next().unwrap().parse().unwrap())
+            .collect();
+        // the band is clipped to the 1000 Hz cut-off
+        assert!(
+            (f[0] - 20.0).abs() < 1e-9 && (f[f.len() - 1] - 1000.0).abs() < 1e-6,
+            "{f:?}"
+        );
+        for png in ["track_receptance.png", "track_modes.png"] {
+            assert!(
+                std::fs::metadata(out.join(png)).unwrap().len() > 10_000,
+                "{png}"
+            );
+        }
+        let _ = std::fs::remove_dir_all(&out);
+    }
 }

@@ -213,6 +213,30 @@ fn small_track() -> ElasticTrack {
     .unwrap()
 }
 
+/// Unit forces at `node` of both rails at x: along `dir` on each (in phase), or `dir` on
+/// the left rail and its mirror image on the right (pushed apart) when `mirrored`.
+fn both_rails(x: f64, node: usize, dir: [f64; 3], mirrored: bool) -> [RailPoint; 2] {
+    let right = if mirrored {
+        [dir[0], -dir[1], dir[2]]
+    } else {
+        dir
+    };
+    [
+        RailPoint {
+            side: 0,
+            x,
+            node,
+            direction: dir,
+        },
+        RailPoint {
+            side: 1,
+            x,
+            node,
+            direction: right,
+        },
+    ]
+}
+
 #[test]
 fn static_deflection_vs_beam_on_elastic_foundation() {
     // one unit wheel load on each rail (symmetric: the sleepers only heave), above a sleeper and
@@ -237,14 +261,7 @@ fn static_deflection_vs_beam_on_elastic_foundation() {
         ("above a sleeper", 4.5 * p.spacing),
         ("mid-span", 4.0 * p.spacing),
     ] {
-        let loads: Vec<RailPoint> = (0..2)
-            .map(|side| RailPoint {
-                side,
-                x,
-                node: crown,
-                direction: [0.0, 0.0, -1.0],
-            })
-            .collect();
+        let loads = both_rails(x, crown, [0.0, 0.0, -1.0], false);
         let w = t.static_deflection(&loads, &loads[0]).unwrap();
         let wb = beam_reference::vertical_static_deflection(&vert, x, x);
         eprintln!(
@@ -519,14 +536,7 @@ fn vertical_receptance_vs_timoshenko_beam_on_discrete_supports() {
         let crown = t.nearest_node([0.0, 0.0]);
         for (what, near, at) in checks {
             let x = if at == "midspan" { 4.0 * a } else { 4.5 * a };
-            let loads: Vec<RailPoint> = (0..2)
-                .map(|side| RailPoint {
-                    side,
-                    x,
-                    node: crown,
-                    direction: [0.0, 0.0, 1.0],
-                })
-                .collect();
+            let loads = both_rails(x, crown, [0.0, 0.0, 1.0], false);
             let h = t.receptance_of(&loads, &loads[0], &freqs);
             let hr = to_faer(&beam_reference::vertical_receptance(&vert, x, x, &freqs));
             let (fs, fr) = (peak_near(&freqs, &h, near), peak_near(&freqs, &hr, near));
@@ -555,20 +565,7 @@ fn lateral_receptance_vs_beam_with_torsion_on_discrete_supports() {
     let crown = t.nearest_node([0.0, 0.0]);
     let h_load = 0.172 - Z_S_60E1;
     for x in [4.0 * a, 4.5 * a] {
-        let loads = [
-            RailPoint {
-                side: 0,
-                x,
-                node: crown,
-                direction: [0.0, 1.0, 0.0],
-            },
-            RailPoint {
-                side: 1,
-                x,
-                node: crown,
-                direction: [0.0, -1.0, 0.0],
-            },
-        ];
+        let loads = both_rails(x, crown, [0.0, 1.0, 0.0], true);
         let h = t.receptance_of(&loads, &loads[0], &freqs);
         let hr = to_faer(&beam_reference::lateral_receptance(
             &lat, x, h_load, x, h_load, &freqs,
@@ -711,28 +708,8 @@ fn rail_head_pose_under_vertical_and_lateral_loads() {
         let (mut sh, mut sn) = (vec![[0.0; 3]; nm], vec![[0.0; 3]; nm]);
         head.shapes(x, &mut sh, None);
         node.shapes(x, &mut sn, None);
-        let vert: Vec<RailPoint> = (0..2)
-            .map(|side| RailPoint {
-                side,
-                x,
-                node: crown,
-                direction: [0.0, 0.0, 1.0],
-            })
-            .collect();
-        let latl = [
-            RailPoint {
-                side: 0,
-                x,
-                node: crown,
-                direction: [0.0, 1.0, 0.0],
-            },
-            RailPoint {
-                side: 1,
-                x,
-                node: crown,
-                direction: [0.0, -1.0, 0.0],
-            },
-        ];
+        let vert = both_rails(x, crown, [0.0, 0.0, 1.0], false);
+        let latl = both_rails(x, crown, [0.0, 1.0, 0.0], true);
         let r = t.modal_response(w, &[t.participation(&vert), t.participation(&latl)]);
         let dot = |s: &[[f64; 3]], c: usize, q: &[faer::c64]| -> f64 {
             (0..nm).map(|m| s[m][c] * q[m].re).sum()

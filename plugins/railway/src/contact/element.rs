@@ -606,6 +606,39 @@ fn creepage_at(
     }
 }
 
+/// The motion of the two rail heads beyond the track marker and the irregularities — the rail
+/// side an elastic track gives the contact (docs/track.md, "Coupling to a vehicle run"): per
+/// side `[left, right]`, the head's pose added to the irregularity's (lateral `dy` [m], vertical
+/// `dz` [m], roll [rad] about the top of rail, track frame) and its rate (the material velocity
+/// of the head as a rigid section: dy/dt, dz/dt [m/s], roll rate [rad/s]), which enters the
+/// creepages. Zero for the rigid track.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RailMotion {
+    /// pose of each rail head
+    pub pose: [RailPose; 2],
+    /// rate of each rail head
+    pub rate: [RailPose; 2],
+}
+
+/// What the contact puts on each rail `[left, right]`: the force in the track frame [N] and its
+/// moment about the track x axis through the top of rail [N m] (the generalized forces of
+/// [`RailMotion`]'s pose: by virtual work, F_y δdy + F_z δdz + M_x δroll).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RailLoads {
+    /// force on each rail (track frame) [N]
+    pub force: [Vector3<f64>; 2],
+    /// moment about x through each rail's top [N m]
+    pub moment_x: [f64; 2],
+}
+
+fn add_pose(a: RailPose, b: RailPose) -> RailPose {
+    RailPose {
+        dy: a.dy + b.dy,
+        dz: a.dz + b.dz,
+        roll: a.roll + b.roll,
+    }
+}
+
 impl WheelRailContact {
     /// Relative pose of the wheelset in the track frame and the track-frame offset of the axle
     /// centre along the track (x).
@@ -730,9 +763,10 @@ impl WheelRailContact {
         pose: &WheelsetPose,
         own: &RailPose,
         ws: &MarkerState,
+        other_motion: &RailPose,
     ) -> Option<Option<ContactPoint>> {
-        // `own` is this side's rail; the other one from the offsets
-        let other = self.rail_pose(1 - side, ws);
+        // `own` is this side's rail; the other one from the offsets and its motion
+        let other = add_pose(self.rail_pose(1 - side, ws), *other_motion);
         let (rl, rr) = if side == 0 {
             (*own, other)
         } else {
@@ -823,7 +857,7 @@ impl WheelRailContact {
             p: &mut [],
             w: &mut [],
         };
-        self.solve_side_map(side, ws, tr, &mut sink, f)
+        self.solve_side_map(side, ws, tr, &mut sink, &RailMotion::default(), f)
     }
 
     fn solve_side_map(
@@ -832,22 +866,44 @@ impl WheelRailContact {
         ws: &MarkerState,
         tr: &MarkerState,
         map: &mut MapSink,
+        rails: &RailMotion,
         mut f: impl FnMut(&PatchResult),
     ) -> usize {
         let (pose, dx) = Self::pose(ws, tr);
-        let rail = self.rail_pose(side, ws);
+        let rail = add_pose(self.rail_pose(side, ws), rails.pose[side]);
+        // the rail head's material velocity as a rigid motion about the top of rail: the
+        // track marker's velocity field plus (0, ẏ, ż) and the roll rate, for the creepages
+        let rate = rails.rate[side];
+        let moving;
+        let tr = if rate == RailPose::default() {
+            tr
+        } else {
+            let sigma = if side == 0 { 1.0 } else { -1.0 };
+            let top =
+                tr.p + tr.rot * Vector3::new(0.0, sigma * self.geometry.sides[side].rail_top, 0.0);
+            let wx = tr.rot * Vector3::new(rate.roll, 0.0, 0.0);
+            moving = MarkerState {
+                p: tr.p,
+                rot: tr.rot,
+                v: tr.v + tr.rot * Vector3::new(0.0, rate.dy, rate.dz) - wx.cross(&(top - tr.p)),
+                w: tr.w + wx,
+            };
+            &moving
+        };
         let mut pts = [ContactPoint::default(); MAX_CONTACTS];
         let mut curv = [HertzInput::default(); MAX_CONTACTS];
         let np = match &self.table {
-            Some(t) => match self.table_point_on_track(t, side, &pose, &rail, ws) {
-                Some(Some(cp)) => {
-                    pts[0] = cp;
-                    curv[0] = HertzInput::point(&cp);
-                    1
+            Some(t) => {
+                match self.table_point_on_track(t, side, &pose, &rail, ws, &rails.pose[1 - side]) {
+                    Some(Some(cp)) => {
+                        pts[0] = cp;
+                        curv[0] = HertzInput::point(&cp);
+                        1
+                    }
+                    Some(None) => 0,
+                    None => self.online_points(side, &pose, &rail, &mut pts, &mut curv),
                 }
-                Some(None) => 0,
-                None => self.online_points(side, &pose, &rail, &mut pts, &mut curv),
-            },
+            }
             None => self.online_points(side, &pose, &rail, &mut pts, &mut curv),
         };
         if np == 0 {
@@ -1253,7 +1309,8 @@ impl ForceElement for WheelRailContact {
         v
     }
     fn compute(&self, inp: &ForceInput, out: &mut ForceOutput) -> Energy {
-        self.compute_all(inp, out).0
+        self.compute_all(inp, out, &RailMotion::default(), &mut RailLoads::default())
+            .0
     }
 
     /// the contact is the expensive element: differenced on its own (2 × 12 + 1 evaluations)
@@ -1272,7 +1329,8 @@ impl ForceElement for WheelRailContact {
     }
 
     fn compute_checked(&self, inp: &ForceInput, out: &mut ForceOutput) -> Result<Energy, String> {
-        let (e, deepest) = self.compute_all(inp, out);
+        let (e, deepest) =
+            self.compute_all(inp, out, &RailMotion::default(), &mut RailLoads::default());
         match deepest {
             Some((side, d)) if d > MAX_APPROACH => Err(format!(
                 "the {} wheel is {:.2} mm inside its rail (elastic contact ends at {} mm): derailed, or a state the motion cannot reach",
@@ -1286,13 +1344,30 @@ impl ForceElement for WheelRailContact {
 }
 
 impl WheelRailContact {
-    /// All patches of both wheels: wrenches, channels, energy, and the deepest approach
-    /// (side, m) of any patch.
+    /// The contact on rails that move beyond the track marker (an elastic track's, `rails`):
+    /// wrenches on the markers (the track marker's is the rails' reaction, as on the rigid
+    /// track), channels and energy as [`ForceElement::compute`], and the loads on each rail into
+    /// `loads` (zeroed first). Returns the energy and the deepest approach (side, m).
+    pub fn compute_on_rails(
+        &self,
+        inp: &ForceInput,
+        out: &mut ForceOutput,
+        rails: &RailMotion,
+        loads: &mut RailLoads,
+    ) -> (Energy, Option<(usize, f64)>) {
+        self.compute_all(inp, out, rails, loads)
+    }
+
+    /// All patches of both wheels: wrenches, channels, energy, the loads on the rails, and the
+    /// deepest approach (side, m) of any patch.
     fn compute_all(
         &self,
         inp: &ForceInput,
         out: &mut ForceOutput,
+        rails: &RailMotion,
+        loads: &mut RailLoads,
     ) -> (Energy, Option<(usize, f64)>) {
+        *loads = RailLoads::default();
         let mut deepest: Option<(usize, f64)> = None;
         let (ws, tr) = (&inp.markers[0], &inp.markers[1]);
         let xt: Vector3<f64> = tr.rot.column(0).into_owned();
@@ -1326,7 +1401,11 @@ impl WheelRailContact {
             let wr = &mut *out.wrenches;
             let (wsk, slot) = self.side_marker(side, inp.markers);
             let at = inp.markers[slot].p;
-            self.solve_side_map(side, &wsk, tr, &mut sink, |r| {
+            let sigma = if side == 0 { 1.0 } else { -1.0 };
+            let top =
+                tr.p + tr.rot * Vector3::new(0.0, sigma * self.geometry.sides[side].rail_top, 0.0);
+            let (mut rail_f, mut rail_mx) = (Vector3::zeros(), 0.0);
+            self.solve_side_map(side, &wsk, tr, &mut sink, rails, |r| {
                 let nn = tr.rot * v3(r.cp.normal);
                 let yc = nn.cross(&xt);
                 let f = nn * r.fn_ + xt * r.fx + yc * r.fy;
@@ -1336,6 +1415,8 @@ impl WheelRailContact {
                 wr[slot].torque += (pc - at).cross(&f) + m;
                 wr[1].force -= f;
                 wr[1].torque -= (pc - tr.p).cross(&f) + m;
+                rail_f -= f;
+                rail_mx -= xt.dot(&((pc - top).cross(&f) + m));
                 // frictional power −(F·Δv + Mz Δω_n), Δv = ξ V_r
                 e.potential += r.potential;
                 e.dissipated -= (r.fx * r.creep.xi + r.fy * r.creep.eta + r.mz * r.creep.phi) * vr;
@@ -1361,6 +1442,8 @@ impl WheelRailContact {
             ch[1] = sfx;
             ch[2] = sfy;
             ch[3] = smz;
+            loads.force[side] = tr.rot.transpose() * rail_f;
+            loads.moment_x[side] = rail_mx;
         }
         (e, deepest)
     }

@@ -314,6 +314,35 @@ impl<'a> BuildContext<'a> {
         })
     }
 
+    /// the context of entry `index` of the list parameter `key` (an element made of
+    /// sub-elements, each with its own parameters): its `params` and errors refer to that
+    /// entry's lines, markers resolve as for the element
+    pub fn entry(&self, key: &str, index: usize) -> Result<BuildContext<'a>> {
+        let list = self
+            .node
+            .get(key)
+            .ok_or_else(|| self.error_at("", format!("missing `{key}`")))?;
+        let node = match &list.value {
+            node::Value::Seq(items) => items
+                .get(index)
+                .ok_or_else(|| self.error_at(key, format!("has no entry {index}")))?,
+            _ => return Err(self.error_at(key, "must be a list".into())),
+        };
+        Ok(BuildContext {
+            node,
+            reserved: &[],
+            ..*self
+        })
+    }
+
+    /// number of entries of the list parameter `key` (0 when absent or not a list)
+    pub fn entries(&self, key: &str) -> usize {
+        match self.node.get(key).map(|n| &n.value) {
+            Some(node::Value::Seq(items)) => items.len(),
+            _ => 0,
+        }
+    }
+
     /// the element's parameters as raw JSON (for plugins that take serialized parameters)
     pub fn params_json(&self) -> serde_json::Value {
         let mut json = self.node.to_json();

@@ -1864,6 +1864,12 @@ impl WheelRailContact {
 }
 
 fn build(ctx: &BuildContext) -> embers_framework::Result<Box<dyn ForceElement>> {
+    Ok(Box::new(build_contact(ctx)?))
+}
+
+/// The contact of a `wheel_rail_contact` entry (also of each entry of an `elastic_track`'s
+/// `contacts`).
+pub fn build_contact(ctx: &BuildContext) -> embers_framework::Result<WheelRailContact> {
     let p: Params = ctx.params()?;
     let markers = [
         ctx.marker("wheelset", &p.wheelset)?,
@@ -2023,7 +2029,7 @@ fn build(ctx: &BuildContext) -> embers_framework::Result<Box<dyn ForceElement>> 
     if let Some((ids, off)) = nodes {
         e = e.with_wheel_nodes(ids, off);
     }
-    Ok(Box::new(e))
+    Ok(e)
 }
 
 inventory::submit! {

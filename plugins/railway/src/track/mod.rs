@@ -3,6 +3,7 @@
 
 pub mod cli;
 pub mod elastic;
+pub mod element;
 pub mod irregularity;
 pub mod receptance;
 

@@ -185,3 +185,35 @@ fn wheelset_on_the_elastic_track_against_rigid_rails() {
         amp_r(fp)
     );
 }
+
+#[test]
+fn bad_elastic_track_entries_name_file_line_and_parameter() {
+    // each refused at build time with the file:line:column of the offending entry
+    let base = |forces: &str| {
+        format!(
+            "name: bad\nframes:\n  - {{name: track, type: moving, velocity: [10, 0, 0]}}\nbodies:\n  - {{name: ws, mass: 1500, inertia: [800, 120, 800]}}\njoints:\n  - {{name: j, type: general, dofs: [ty, tz, rx, rz, ry], parent: track, child: ws, q0: [0, 0.46, 0, 0, 0]}}\nforces:\n{forces}"
+        )
+    };
+    let cases = [
+        ("  - {name: et, type: elastic_track, contacts: []}\n", "needs at least one wheel–rail contact"),
+        ("  - {name: et, type: elastic_track, track: {rail: 60E2}, contacts: [{wheelset: ws, track: track}]}\n", "`rail` comes from the contacts"),
+        ("  - {name: et, type: elastic_track, track: {sleepers: 1}, contacts: [{wheelset: ws, track: track}]}\n", "sleepers = 1"),
+        ("  - {name: et, type: elastic_track, track: {sleeperz: 16}, contacts: [{wheelset: ws, track: track}]}\n", "unknown field `sleeperz`"),
+        ("  - {name: et, type: elastic_track, contacts: [{wheelset: ws, track: track, rail: \"54E1\"}]}\n", "cross-sections of 60E1 and 60E2"),
+        ("  - {name: et, type: elastic_track, contacts: [{wheelset: nowhere, track: track}]}\n", "nowhere"),
+        ("  - {name: et, type: elastic_track, x0: .nan, contacts: [{wheelset: ws, track: track}]}\n", "non-finite float"),
+    ];
+    for (forces, want) in cases {
+        let yaml = base(forces);
+        let err =
+            match embers_framework::model::load_str(&yaml, "bad.yaml", &[], &Registry::builtin()) {
+                Ok(_) => panic!("accepted: {forces}"),
+                Err(e) => e.to_string(),
+            };
+        assert!(err.contains(want), "{forces}: {err}");
+        assert!(
+            err.starts_with("bad.yaml:9:"),
+            "{forces}: no file:line:column in {err}"
+        );
+    }
+}

@@ -659,6 +659,13 @@ impl WheelRailContact {
         )
     }
 
+    /// World position of the top of rail `side` in the track marker's cross-section: the
+    /// point about which [`RailPose::roll`] and [`RailMotion`] turn the rail.
+    fn rail_top_point(&self, side: usize, tr: &MarkerState) -> Vector3<f64> {
+        let sigma = if side == 0 { 1.0 } else { -1.0 };
+        tr.p + tr.rot * Vector3::new(0.0, sigma * self.geometry.sides[side].rail_top, 0.0)
+    }
+
     /// Rail offsets of wheel `side` (zero without irregularities), evaluated at s = the world x
     /// of the wheel's taping-line circle centre (axle centre + σ·a0 along the axle). The contact
     /// point lies below it within the longitudinal contact offset (millimetres at yaw angles of
@@ -878,9 +885,7 @@ impl WheelRailContact {
         let tr = if rate == RailPose::default() {
             tr
         } else {
-            let sigma = if side == 0 { 1.0 } else { -1.0 };
-            let top =
-                tr.p + tr.rot * Vector3::new(0.0, sigma * self.geometry.sides[side].rail_top, 0.0);
+            let top = self.rail_top_point(side, tr);
             let wx = tr.rot * Vector3::new(rate.roll, 0.0, 0.0);
             moving = MarkerState {
                 p: tr.p,
@@ -1401,9 +1406,7 @@ impl WheelRailContact {
             let wr = &mut *out.wrenches;
             let (wsk, slot) = self.side_marker(side, inp.markers);
             let at = inp.markers[slot].p;
-            let sigma = if side == 0 { 1.0 } else { -1.0 };
-            let top =
-                tr.p + tr.rot * Vector3::new(0.0, sigma * self.geometry.sides[side].rail_top, 0.0);
+            let top = self.rail_top_point(side, tr);
             let (mut rail_f, mut rail_mx) = (Vector3::zeros(), 0.0);
             self.solve_side_map(side, &wsk, tr, &mut sink, rails, |r| {
                 let nn = tr.rot * v3(r.cp.normal);

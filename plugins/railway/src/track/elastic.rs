@@ -299,6 +299,8 @@ pub struct ElasticTrack {
     pub mode_block: Vec<usize>,
     /// Bloch class p of each block (its rail harmonics are n ≡ ±p mod N)
     pub block_class: Vec<usize>,
+    /// the modes of each block, ascending
+    pub block_modes: Vec<Vec<usize>>,
     foot: Vec<FootNode>,
 }
 
@@ -354,6 +356,13 @@ impl ElasticTrack {
             zeta,
             modal_damping,
             modes,
+            block_modes: {
+                let mut b = vec![Vec::new(); block_class.len()];
+                for (m, &k) in mode_block.iter().enumerate() {
+                    b[k].push(m);
+                }
+                b
+            },
             mode_block,
             block_class,
             foot,
@@ -450,8 +459,7 @@ impl ElasticTrack {
     pub fn modal_response(&self, w: f64, rhs: &[Vec<f64>]) -> Vec<Vec<c64>> {
         let nm = self.omega.len();
         let mut out = vec![vec![c64::new(0.0, 0.0); nm]; rhs.len()];
-        for b in 0..self.block_class.len() {
-            let idx: Vec<usize> = (0..nm).filter(|&m| self.mode_block[m] == b).collect();
+        for idx in &self.block_modes {
             if idx.is_empty() {
                 continue;
             }

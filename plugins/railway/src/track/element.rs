@@ -39,8 +39,8 @@ pub struct ElasticTrackElement {
     contacts: Vec<WheelRailContact>,
     markers: Vec<MarkerId>,
     x0: f64,
-    /// mode indices of each symmetry block (ΦᵀCΦ is zero between blocks)
-    blocks: Vec<Vec<usize>>,
+    /// channel count of each contact
+    contact_channels: Vec<usize>,
     scratch: Mutex<Scratch>,
 }
 
@@ -55,11 +55,7 @@ impl ElasticTrackElement {
     ) -> Self {
         let heads = [track.rail_head(0), track.rail_head(1)];
         let n = track.omega.len();
-        let nb = track.block_class.len();
-        let mut blocks = vec![Vec::new(); nb];
-        for m in 0..n {
-            blocks[track.mode_block[m]].push(m);
-        }
+        let contact_channels = contacts.iter().map(|c| c.channel_names().len()).collect();
         let scratch = Mutex::new(Scratch {
             shapes: [vec![[0.0; 3]; n], vec![[0.0; 3]; n]],
             force: vec![0.0; n],
@@ -70,7 +66,7 @@ impl ElasticTrackElement {
             contacts,
             markers,
             x0,
-            blocks,
+            contact_channels,
             scratch,
         }
     }
@@ -78,10 +74,6 @@ impl ElasticTrackElement {
     /// The track section.
     pub fn track(&self) -> &ElasticTrack {
         &self.track
-    }
-
-    fn contact_channels(&self, c: usize) -> usize {
-        self.contacts[c].channel_names().len()
     }
 
     /// the evaluation; returns the energy and the first contact error
@@ -119,7 +111,7 @@ impl ElasticTrackElement {
                     roll: r[2],
                 };
             }
-            let nc = self.contact_channels(c);
+            let nc = self.contact_channels[c];
             let mut loads = RailLoads::default();
             let mut no_states: [f64; 0] = [];
             let (e, deepest) = contact.compute_on_rails(
@@ -165,12 +157,12 @@ impl ElasticTrackElement {
             out.channels[off] = x;
             off += 1;
         }
-        // the track's modal equations, block by block
+        // the track's modal equations, block by block (ΦᵀCΦ is zero between blocks)
         let (zq, zv) = out.z_dot.split_at_mut(n);
         zq.copy_from_slice(rate);
         let (mut stored, mut diss) = (0.0, 0.0);
         let cm = &self.track.modal_damping;
-        for block in &self.blocks {
+        for block in &self.track.block_modes {
             for &i in block {
                 let cv: f64 = block.iter().map(|&j| cm[(i, j)] * rate[j]).sum();
                 let w2 = self.track.omega[i] * self.track.omega[i];
